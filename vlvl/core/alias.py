@@ -1,0 +1,300 @@
+"""Alias and trivial-equation elimination.
+
+Connections write many equations of the forms ``a = b``, ``a = -b`` and
+``a = <parameter expression>``. They are removed here: every alias class keeps
+one representative (preferring inputs, differentiated variables, fixed start
+values, then shorter names) and the other members become expressions of it.
+Start attributes are merged; conflicting fixed starts raise
+:class:`~vlvl.core.errors.InitializationError` naming both variables.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import casadi as ca
+
+from .errors import InitializationError
+
+
+@dataclass
+class AliasResult:
+    """Substitutions found: eliminated variable name -> SX expression of kept symbols."""
+
+    substitutions: dict = field(default_factory=dict)
+    removed_equations: int = 0
+
+
+def _classify(res: ca.SX, var_syms: dict, param_names: set):
+    """Return ('alias', a, b, sign, offset) for a = sign*b + offset, ('bind', a, expr) for a = expr(params).
+
+    ``offset`` and ``expr`` depend on parameters only; ``sign`` is +-1.
+    """
+    syms = ca.symvar(res)
+    vs = [s for s in syms if s.name() in var_syms]
+    others = [s for s in syms if s.name() not in var_syms]
+    if any(s.name() not in param_names for s in others) or not vs or len(vs) > 2:
+        return None
+    v = ca.vertcat(*vs)
+    jac = ca.jacobian(res, v)
+    if not jac.is_constant():
+        return None
+    j = [float(ca.DM(jac[0, i])) for i in range(len(vs))]
+    if j[0] == 0 or (len(vs) == 2 and abs(j[0]) != abs(j[1])):
+        return None
+    rest = ca.substitute(res, v, ca.DM.zeros(len(vs)))
+    offset = ca.simplify(-rest / j[0])
+    if len(vs) == 2:
+        return ("alias", vs[0].name(), vs[1].name(), -j[1] / j[0], offset)
+    return ("bind", vs[0].name(), offset)
+
+
+def eliminate_aliases(flat, keep_names: set) -> AliasResult:
+    """Remove alias and parameter-binding equations from ``flat`` in place.
+
+    Alias relations are affine, ``a = +-b + offset(parameters)``, as written by
+    connections and rigid offsets. ``keep_names`` must stay symbols.
+    """
+    result = AliasResult()
+    param_names = {p.name for p in flat.parameters}
+    pvals = (ca.vertcat(*[p.sym for p in flat.parameters]), ca.DM([p.value for p in flat.parameters])) \
+        if flat.parameters else None
+
+    def numeric(expr):
+        e = ca.substitute(expr, pvals[0], pvals[1]) if pvals is not None else expr
+        try:
+            return float(ca.DM(ca.evalf(e)))
+        except Exception:  # noqa: BLE001
+            return 0.0
+
+    while True:
+        var_syms = {v.name: v.sym for v in flat.variables if v.kind == "continuous"}
+        vmap = {v.name: v for v in flat.variables}
+        parent: dict[str, tuple] = {}     # n -> (p, s, o): n = s*p + o
+
+        def find(n):
+            sign, off = 1.0, ca.SX(0.0)
+            while n in parent:
+                p, s_, o = parent[n]
+                off = sign * o + off
+                sign *= s_
+                n = p
+            return n, sign, off
+
+        def rank(n):
+            v = vmap[n]
+            return (n not in keep_names, n not in flat.der, not v.fixed, v.start is None,
+                    n.count("."), len(n), n)
+
+        binds: dict[str, ca.SX] = {}
+        keep_eqs = []
+        bind_cands = []
+        changed = False
+        for eq in flat.equations:
+            c = _classify(eq.res, var_syms, param_names)
+            if c is None:
+                keep_eqs.append(eq)
+            elif c[0] == "alias":
+                _, a, b, sign, off = c
+                ra, sa, oa = find(a)
+                rb, sb, ob = find(b)
+                if ra == rb:
+                    keep_eqs.append(eq)   # loop of aliases: left for the structural check
+                    continue
+                # sa*ra + oa = sign*(sb*rb + ob) + off  ->  ra = k*rb + q
+                k = sign * sb / sa
+                q = (sign * ob + off - oa) / sa
+                if rank(ra) <= rank(rb):
+                    parent[rb] = (ra, 1.0 / k, -q / k)
+                else:
+                    parent[ra] = (rb, k, q)
+                changed = True
+            else:
+                bind_cands.append((eq, c))
+        for eq, (_, a, expr) in bind_cands:
+            ra, sa, oa = find(a)
+            if ra in binds or ra in keep_names:
+                keep_eqs.append(eq)
+                continue
+            binds[ra] = (expr - oa) / sa
+            changed = True
+        if not changed:
+            break
+        members = {}
+        for n in list(parent):
+            r, s_, o = find(n)
+            members.setdefault(r, []).append((n, s_, o))
+        for r, lst in members.items():
+            for n, s_, o in lst:
+                _merge_start(vmap[r], vmap[n], s_, numeric(o))
+        subs_from, subs_to = [], []
+        for r, lst in members.items():
+            target = binds.get(r, var_syms[r])
+            for n, s_, o in lst:
+                subs_from.append(var_syms[n])
+                subs_to.append(s_ * target + o)
+        for r, expr in binds.items():
+            subs_from.append(var_syms[r])
+            subs_to.append(expr)
+        der_from, der_to = [], []
+        for r, lst in members.items():
+            for n, s_, _ in lst:
+                if n in flat.der:
+                    if r in binds:
+                        der_to.append(ca.SX(0.0))
+                    else:
+                        if r not in flat.der:
+                            flat.der[r] = ca.SX.sym(f"der({r})")
+                        der_to.append(s_ * flat.der[r])
+                    der_from.append(flat.der.pop(n))
+        for r in binds:
+            if r in flat.der:
+                der_from.append(flat.der.pop(r))
+                der_to.append(ca.SX(0.0))
+        src = ca.vertcat(*(subs_from + der_from))
+        dst = ca.vertcat(*(subs_to + der_to))
+        result.removed_equations += len(flat.equations) - len(keep_eqs)
+        flat.equations = keep_eqs
+        apply_substitution(flat, src, dst)
+        if result.substitutions:
+            names = list(result.substitutions)
+            vals = ca.substitute([result.substitutions[n] for n in names], [src], [dst])
+            result.substitutions = dict(zip(names, vals))
+        for k in range(src.numel()):
+            result.substitutions[src[k].name()] = dst[k]
+        removed = set(result.substitutions)
+        flat.variables = [v for v in flat.variables if v.name not in removed]
+    return result
+
+
+def _merge_start(rep, alias, sign, offset=0.0):
+    if alias.start is None:
+        return
+    val = (alias.start - offset) / sign
+    if alias.fixed and rep.fixed and rep.start is not None and abs(rep.start - val) > 1e-12 * (1 + abs(val)):
+        raise InitializationError(
+            f"conflicting fixed start values for aliased variables {rep.name} (start={rep.start:g}) "
+            f"and {alias.name} (start={alias.start:g}, {'equal' if sign > 0 else 'opposite'}); "
+            f"fix only one of them")
+    if alias.fixed and not rep.fixed:
+        rep.start, rep.fixed = val, True
+    elif rep.start is None or (rep.start == 0.0 and not rep.fixed and val != 0.0):
+        rep.start = val
+    if rep.nominal is None and alias.nominal is not None:
+        rep.nominal = alias.nominal
+
+
+def apply_substitution(flat, src: ca.SX, dst: ca.SX):
+    """Substitute ``src -> dst`` in every expression held by a FlatDAE-like object."""
+    if src.numel() == 0:
+        return
+
+    def sub(exprs):
+        if not exprs:
+            return exprs
+        return ca.substitute(exprs, [src], [dst])
+
+    res = sub([e.res for e in flat.equations])
+    for e, r in zip(flat.equations, res):
+        e.res = r
+    res = sub([e.res for e in flat.initial_equations])
+    for e, r in zip(flat.initial_equations, res):
+        e.res = r
+    res = sub([d.expr for d in flat.discrete_equations])
+    for d, r in zip(flat.discrete_equations, res):
+        d.expr = r
+    for w in flat.whens:
+        w.condition = sub([w.condition])[0]
+        exprs = sub([a[2] for a in w.actions])
+        w.actions = [(k, n, e) for (k, n, _), e in zip(w.actions, exprs)]
+    rels = getattr(flat, "relations", None)
+    if rels:
+        ind = sub([r.indicator for r in rels])
+        for r, g in zip(rels, ind):
+            r.indicator = g
+
+
+def eliminate_derivative_aliases(flat, result: AliasResult, keep_names: set):
+    """Replace variables defined as derivatives (``v = der(s)``) by derivative levels of ``s``.
+
+    Afterwards ``flat.levels[base]`` lists the symbols of ``base`` and its derivatives and
+    ``flat.level_info[(base, level)]`` carries start attributes and the eliminated names.
+    """
+    flat.levels = {v.name: [v.sym] + ([flat.der[v.name]] if v.name in flat.der else [])
+                   for v in flat.variables if v.kind == "continuous"}
+    flat.level_info = {}
+    while True:
+        vmap = {v.name: v for v in flat.variables if v.kind == "continuous"}
+        der_of = {}
+        for base, lv in flat.levels.items():
+            for level, sym in enumerate(lv[1:], start=1):
+                der_of[sym.name()] = (base, level)
+        eliminated = {}
+        for k, eq in enumerate(flat.equations):
+            syms = ca.symvar(eq.res)
+            if len(syms) != 2:
+                continue
+            vs = [s for s in syms if s.name() in vmap and s.name() not in keep_names]
+            ds = [s for s in syms if s.name() in der_of]
+            if len(vs) != 1 or len(ds) != 1:
+                continue
+            v, d = vs[0], ds[0]
+            base, level = der_of[d.name()]
+            if base == v.name() or v.name() in eliminated or base in eliminated or \
+                    any(b == v.name() for b, _, _, _ in eliminated.values()):
+                continue
+            pair = ca.vertcat(v, d)
+            jac = ca.jacobian(eq.res, pair)
+            if not jac.is_constant():
+                continue
+            j = [float(ca.DM(jac[0, i])) for i in range(2)]
+            if j[0] == 0 or abs(j[0]) != abs(j[1]):
+                continue
+            rest = ca.substitute(eq.res, pair, ca.DM.zeros(2))
+            if not (rest.is_constant() and float(ca.DM(rest)) == 0.0):
+                continue
+            eliminated[v.name()] = (base, level, -j[1] / j[0], k)
+        if not eliminated:
+            break
+        src, dst = [], []
+        drop = set()
+        for vname, (base, level, sign, k) in eliminated.items():
+            drop.add(k)
+            v = vmap[vname]
+            vlev = flat.levels.pop(vname)
+            blev = flat.levels[base]
+            for m, sym in enumerate(vlev):
+                tgt_level = level + m
+                while len(blev) <= tgt_level:
+                    blev.append(ca.SX.sym(f"der({blev[-1].name()})"))
+                src.append(sym)
+                dst.append(sign * blev[tgt_level])
+                info = flat.level_info.setdefault((base, tgt_level), {"aliases": []})
+                info["aliases"].append("der(" * m + vname + ")" * m)
+                old = flat.level_info.pop((vname, m), None)
+                if old:
+                    info["aliases"].extend(old.get("aliases", []))
+                if m == 0 and v.start is not None:
+                    if v.fixed or "start" not in info:
+                        if info.get("fixed") and v.fixed and abs(info["start"] - sign * v.start) > 1e-12:
+                            raise InitializationError(
+                                f"conflicting fixed start values for {vname} and another alias of "
+                                f"{'der(' * tgt_level}{base}{')' * tgt_level}")
+                        info["start"] = sign * v.start
+                        info["fixed"] = info.get("fixed", False) or v.fixed
+                    if v.nominal is not None:
+                        info.setdefault("nominal", v.nominal)
+                elif old and "start" in old and "start" not in info:
+                    info["start"] = sign * old["start"]
+                    info["fixed"] = old.get("fixed", False)
+        flat.equations = [e for k, e in enumerate(flat.equations) if k not in drop]
+        result.removed_equations += len(drop)
+        S, D = ca.vertcat(*src), ca.vertcat(*dst)
+        apply_substitution(flat, S, D)
+        if result.substitutions:
+            names = list(result.substitutions)
+            vals = ca.substitute([result.substitutions[n] for n in names], [S], [D])
+            result.substitutions = dict(zip(names, vals))
+        for k in range(S.numel()):
+            result.substitutions[S[k].name()] = D[k]
+        flat.variables = [v for v in flat.variables if v.name not in eliminated]
+    return result

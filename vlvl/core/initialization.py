@@ -1,0 +1,133 @@
+"""Consistent initialization of the index-reduced DAE.
+
+Unknowns: every variable at every derivative level. Equations: the original
+and differentiated equations, the initial equations, and the fixed start
+values. Free degrees of freedom are resolved by a weighted minimum-norm Newton
+iteration starting at the start values: state candidates keep their start
+values wherever the equations allow (Modelica's use of start values for
+under-specified states); purely algebraic unknowns move freely. Relations and
+discrete equations are iterated with the continuous solution until they agree.
+"""
+from __future__ import annotations
+
+import numpy as np
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
+
+from .errors import InitializationError
+
+
+def _sparse(dm):
+    """CasADi DM (sparse) -> scipy CSC."""
+    sp_ = dm.sparsity()
+    rows, cols = sp_.get_triplet()
+    return sp.csc_matrix((np.asarray(dm.nonzeros()), (rows, cols)), shape=dm.shape)
+
+
+def start_vector(model, start: dict | None):
+    """Start values and fixed flags of all unknowns, with overrides by dotted path."""
+    red = model.reduced
+    n = len(red.unknowns)
+    w0 = np.zeros(n)
+    fixed = np.zeros(n, dtype=bool)
+    index = {u.name: k for k, u in enumerate(red.unknowns)}
+    for k, u in enumerate(red.unknowns):
+        if u.start is not None:
+            w0[k] = u.start
+        fixed[k] = bool(u.fixed)
+    for key, val in (start or {}).items():
+        targets = _start_targets(model, key, index)
+        vals = np.ravel(np.asarray(val, dtype=float))
+        if vals.size not in (1, len(targets)):
+            raise InitializationError(f"start['{key}']: expected {len(targets)} values, got {vals.size}")
+        for (k, scale), v in zip(targets, np.broadcast_to(vals, (len(targets),))):
+            if not np.isfinite(v):
+                raise InitializationError(f"start['{key}'] = {v} is not finite")
+            w0[k] = v / scale
+            if red.var_deriv[k] >= 0:
+                fixed[k] = True
+    return w0, fixed
+
+
+def _start_targets(model, key, index):
+    import casadi as ca
+    if key in index:
+        return [(index[key], 1.0)]
+    subs = model._aliases.substitutions
+    if key in subs:
+        expr = subs[key]
+        syms = ca.symvar(expr)
+        if len(syms) == 1 and syms[0].name() in index:
+            return [(index[syms[0].name()], float(ca.DM(ca.jacobian(expr, syms[0]))))]
+        raise InitializationError(f"start['{key}']: this variable is determined by parameters ({expr}) "
+                                  f"and has no start value to set")
+    elems = [n for n in list(index) + list(subs) if n.startswith(key + "[")]
+    if elems:
+        out = []
+        for n in sorted(elems, key=lambda s: [int(x) for x in s[len(key) + 1:-1].split(",")]):
+            out += _start_targets(model, n, index)
+        return out
+    raise InitializationError(f"start['{key}']: no such variable in model {model.name}")
+
+
+def solve_initial(model, p, d, u, t0, w_start, fixed, max_iter=60, tol=1e-10):
+    """Weighted minimum-norm Newton for F(w)=0 with fixed unknowns held; returns w."""
+    red = model.reduced
+    free = np.flatnonzero(~fixed)
+    w = w_start.copy()
+    nominal = np.array([abs(u.nominal) if u.nominal else 1.0 for u in red.unknowns])
+    # state candidates keep their start values if they can; other unknowns move freely
+    weight = np.where(np.array(red.var_deriv) >= 0, 1.0, 1e4) * nominal
+    s = weight[free]
+    n_eq = len(red.equations)
+    last = None
+    for it in range(max_iter):
+        F = np.concatenate([np.asarray(model.f_res(w, p, d, u, t0)).ravel(),
+                            np.asarray(model.f_init_eq(w, p, d, u, t0)).ravel()])
+        if not np.all(np.isfinite(F)):
+            bad = np.flatnonzero(~np.isfinite(F))[:5]
+            raise InitializationError("initial equations evaluate to NaN/inf: " + "; ".join(
+                _eq_label(model, i) for i in bad))
+        err = np.max(np.abs(F)) if F.size else 0.0
+        J = sp.vstack([_sparse(model.f_jac(w, p, d, u, t0)), _sparse(model.f_init_jac(w, p, d, u, t0))]).tocsc()
+        scale_rows = np.maximum(1.0, np.asarray(abs(J).max(axis=1).todense()).ravel() if J.shape[1] else 1.0)
+        if err < tol * max(1.0, np.max(np.abs(w)) if w.size else 1.0) or (last is not None and err < 1e-14):
+            return w
+        Js = (J[:, free] @ sp.diags(s)).tocsc()
+        A = (Js @ Js.T).tocsc()
+        mu = 1e-14 * (abs(A).max() if A.nnz else 1.0) + 1e-300
+        try:
+            lu = spla.splu((A + mu * sp.eye(A.shape[0])).tocsc())
+            y = lu.solve(-F)
+        except RuntimeError:
+            y = spla.lsqr(Js @ Js.T, -F)[0]
+        dw = s * (Js.T @ y)
+        # damped step on the scaled residual norm
+        step = 1.0
+        base = np.linalg.norm(F / scale_rows)
+        for _ in range(12):
+            wt = w.copy()
+            wt[free] += step * dw
+            Ft = np.concatenate([np.asarray(model.f_res(wt, p, d, u, t0)).ravel(),
+                                 np.asarray(model.f_init_eq(wt, p, d, u, t0)).ravel()])
+            if np.all(np.isfinite(Ft)) and np.linalg.norm(Ft / scale_rows) < (1 - 1e-4 * step) * base + 1e-300:
+                break
+            step *= 0.5
+        w = wt
+        last = err
+    F = np.concatenate([np.asarray(model.f_res(w, p, d, u, t0)).ravel(),
+                        np.asarray(model.f_init_eq(w, p, d, u, t0)).ravel()])
+    worst = np.argsort(-np.abs(F))[:5]
+    fixed_names = [red.unknowns[k].name for k in np.flatnonzero(fixed)][:12]
+    raise InitializationError(
+        "no consistent initial point: the equations and the fixed start values conflict.\n  largest residuals: "
+        + "; ".join(f"{_eq_label(model, i)} = {F[i]:.3g}" for i in worst if abs(F[i]) > tol)
+        + ("\n  fixed start values: " + ", ".join(fixed_names) if fixed_names else "")
+        + "\n  hint: fix fewer start values (set fixed=False) or make them consistent")
+
+
+def _eq_label(model, i):
+    n = len(model.reduced.equations)
+    if i < n:
+        return model.reduced.equations[i].label()
+    return model.flat.initial_equations[i - n].label()

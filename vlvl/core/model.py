@@ -1,0 +1,447 @@
+"""The compiled, immutable :class:`Model` and its CasADi functions.
+
+A Model holds symbolic artifacts (``flat``, ``reduced``) and numeric CasADi
+functions built once at compile time. Every numeric quantity of a run lives in
+the simulation (:mod:`vlvl.core.simulator`), never in the model, so many runs
+with different parameters, starts and inputs share one model. Integrators are
+built on first use for a given state selection and cached.
+"""
+from __future__ import annotations
+
+from collections import namedtuple
+from dataclasses import dataclass, field
+
+import casadi as ca
+import numpy as np
+
+from .errors import ModelDefinitionError, ParameterError
+
+VariableInfo = namedtuple("VariableInfo", "name kind unit description")
+
+
+@dataclass
+class SymbolLayout:
+    """Symbol vectors of a compiled model (all SX column vectors)."""
+
+    t: ca.SX
+    w: list
+    w_names: list
+    p: list
+    p_names: list
+    p_values: np.ndarray
+    dv: list
+    dv_names: list
+    dv_start: np.ndarray
+    pre: list
+    r: list
+    c: list
+    uin: list
+    inputs: list = field(default_factory=list)   # (name, vtype, index of a or v, index of b or None)
+
+    @classmethod
+    def build(cls, flat, red, real_inputs, disc_inputs):
+        w = [u.sym for u in red.unknowns]
+        p = [fp.sym for fp in flat.parameters]
+        dvars = [v for v in flat.variables if v.kind == "discrete"]
+        dv = [v.sym for v in dvars]
+        pre = [flat.pre[v.name] for v in dvars]
+        r = [rel.sym for rel in flat.relations]
+        c = [ca.SX.sym(f"when[{k + 1}].pre") for k in range(len(flat.whens))]
+        uin, inputs = [], []
+        for v, a, b in real_inputs:
+            inputs.append((v.name, "real", len(uin), len(uin) + 1))
+            uin += [a, b]
+        for v, s in disc_inputs:
+            inputs.append((v.name, v.vtype, len(uin), None))
+            uin.append(s)
+        return cls(flat.t, w, [u.name for u in red.unknowns], p, [fp.name for fp in flat.parameters],
+                   np.array([fp.value for fp in flat.parameters], dtype=float), dv, [v.name for v in dvars],
+                   np.array([0.0 if v.start is None else float(v.start) for v in dvars], dtype=float),
+                   pre, r, c, uin, inputs)
+
+    @property
+    def W(self):
+        return ca.vertcat(*self.w) if self.w else ca.SX(0, 1)
+
+    @property
+    def P(self):
+        return ca.vertcat(*self.p) if self.p else ca.SX(0, 1)
+
+    @property
+    def D(self):
+        syms = self.dv + self.r + self.c
+        return ca.vertcat(*syms) if syms else ca.SX(0, 1)
+
+    @property
+    def U(self):
+        return ca.vertcat(*self.uin) if self.uin else ca.SX(0, 1)
+
+    @property
+    def nd(self):
+        return len(self.dv) + len(self.r) + len(self.c)
+
+
+def _vcat(xs):
+    return ca.vertcat(*xs) if len(xs) else ca.SX(0, 1)
+
+
+class Model:
+    """A compiled model: immutable, reusable for any number of simulations.
+
+    Create with :func:`vlvl.compile`. Use :meth:`simulate` to run it,
+    :meth:`summary` / :meth:`variables` / :meth:`parameters` to inspect it.
+    ``model.flat`` is the flattened DAE (printable) and ``model.reduced`` the
+    index-reduced system.
+    """
+
+    def __init__(self):
+        raise TypeError("create a Model with vlvl.compile(component)")
+
+    @classmethod
+    def _create(cls, *, name, component, flat, reduced, layout, aliases, input_expr, all_names,
+                var_info, discrete_order, stats, codegen):
+        self = object.__new__(cls)
+        self.name = name
+        self.flat = flat
+        self.reduced = reduced
+        self.layout = layout
+        self._aliases = aliases
+        self._var_info = var_info
+        self._stats = stats
+        self._timings = {}
+        self._warnings = list(getattr(flat, "warnings", []))
+        self._integrators = {}
+        self._zsolvers = {}
+        self._codegen = codegen
+        self._component_classes = dict(flat.components)
+        self._build_functions(input_expr, all_names, discrete_order)
+        return self
+
+    # ------------------------------------------------------------------ build
+    def _build_functions(self, input_expr, all_names, discrete_order):
+        L, flat, red = self.layout, self.flat, self.reduced
+        W, P, D, U, t = L.W, L.P, L.D, L.U, L.t
+        pre_to_cur = (ca.vertcat(*L.pre), ca.vertcat(*L.dv)) if L.pre else None
+
+        def cont(expr_list):
+            if not expr_list:
+                return ca.SX(0, 1)
+            e = ca.vertcat(*expr_list)
+            if pre_to_cur is not None:
+                e = ca.substitute(e, pre_to_cur[0], pre_to_cur[1])
+            return e
+
+        args = [W, P, D, U, t]
+        names = ["w", "p", "d", "u", "t"]
+        res = cont([e.res for e in red.equations])
+        self.f_res = ca.Function("residual", args, [res], names, ["res"])
+        self.f_jac = ca.Function("jacobian", args, [ca.jacobian(res, W)], names, ["jac"])
+        self._res_expr = res
+        ie = cont([e.res for e in flat.initial_equations])
+        self.f_init_eq = ca.Function("initial_equations", args, [ie], names, ["res"])
+        self.f_init_jac = ca.Function("initial_jacobian", args, [ca.jacobian(ie, W)], names, ["jac"])
+        g = cont([rel.indicator for rel in flat.relations])
+        self.f_ind = ca.Function("indicators", args, [g], names, ["g"])
+        # approximate indicator rates: known derivative levels, highest derivatives frozen
+        wdot = _vcat([red.unknowns[k].sym if k >= 0 else ca.SX(0.0) for k in red.var_deriv])
+        gdot = ca.jtimes(g, W, wdot) + ca.jacobian(g, t) if g.numel() else ca.SX(0, 1)
+        self.f_ind_dot = ca.Function("indicator_rates", args, [gdot], names, ["gdot"])
+        self.relation_strict = np.array([rel.strict for rel in flat.relations], dtype=bool)
+        self.relation_info = [(rel.component, rel.description) for rel in flat.relations]
+        self.relation_time_only = np.array([
+            not ca.depends_on(g[k], W) for k in range(g.numel())], dtype=bool) if g.numel() else np.zeros(0, bool)
+        self._build_event_function(discrete_order)
+        self._build_outputs(input_expr, all_names)
+
+    def _build_event_function(self, discrete_order):
+        L, flat, red = self.layout, self.flat, self.reduced
+        W, P, D, U, t = L.W, L.P, L.D, L.U, L.t
+        nd = len(L.dv)
+        dv_cur = list(L.dv)
+        pre_map = (ca.vertcat(*L.pre), ca.vertcat(*L.dv)) if L.pre else None
+
+        def at_cur(e):
+            return ca.substitute(e, pre_map[0], pre_map[1]) if pre_map is not None else e
+
+        conds = [at_cur(w.condition) for w in flat.whens]
+        fires = [ca.logic_and(c, ca.logic_not(cp)) for c, cp in zip(conds, L.c)]
+        dv_new = list(dv_cur)
+        w_new = list(L.w)
+        idx_dv = {n: k for k, n in enumerate(L.dv_names)}
+        idx_w = {u.sym.name(): k for k, u in enumerate(red.unknowns)}
+        self.reinit_targets = []
+        for j, (w, fire) in enumerate(zip(flat.whens, fires)):
+            for kind, target, expr in w.actions:
+                expr = at_cur(expr)
+                if kind == "assign":
+                    k = idx_dv[target]
+                    dv_new[k] = ca.if_else(fire, expr, dv_new[k])
+                else:
+                    k, scale = self._reinit_index(target, idx_w, w.component)
+                    w_new[k] = ca.if_else(fire, expr / scale, w_new[k])
+                    self.reinit_targets.append((k, target, w.component))
+        # discrete equations in dependency order, each seeing the values computed before it
+        cur_syms = ca.vertcat(*L.dv) if nd else None
+        for deq in discrete_order:
+            k = idx_dv[deq.target]
+            e = deq.expr
+            if pre_map is not None:
+                e = ca.substitute(e, pre_map[0], ca.vertcat(*dv_cur))
+            if cur_syms is not None:
+                e = ca.substitute(e, cur_syms, ca.vertcat(*dv_new))
+            dv_new[k] = e
+        self.discrete_defined = {d.target for d in discrete_order}
+        args = [W, L.P, L.D, L.U, L.t]
+        self.f_event = ca.Function("event_update", args,
+                                   [_vcat(dv_new), _vcat(conds), _vcat(fires), _vcat(w_new)],
+                                   ["w", "p", "d", "u", "t"], ["dv", "cond", "fire", "w_new"])
+
+    def _reinit_index(self, target, idx_w, component):
+        sym_name = target
+        if target in self._aliases.substitutions:
+            expr = self._aliases.substitutions[target]
+            syms = ca.symvar(expr)
+            if len(syms) != 1 or syms[0].name() not in idx_w:
+                raise ModelDefinitionError(f"{component}: reinit({target}) is not possible: the variable "
+                                           f"is fixed by {expr}")
+            scale = float(ca.DM(ca.jacobian(expr, syms[0])))
+            return idx_w[syms[0].name()], scale
+        if sym_name not in idx_w:
+            raise ModelDefinitionError(f"{component}: reinit({target}): not a continuous unknown")
+        return idx_w[sym_name], 1.0
+
+    def _build_outputs(self, input_expr, all_names):
+        L, red = self.layout, self.reduced
+        idx_w = {u.sym.name(): k for k, u in enumerate(red.unknowns)}
+        exprs, names = [], []
+        seen = set()
+
+        def add(n, e):
+            if n not in seen:
+                seen.add(n)
+                names.append(n)
+                exprs.append(e)
+
+        for n in all_names:
+            if n in input_expr:
+                add(n, input_expr[n])
+            elif n in idx_w:
+                add(n, L.w[idx_w[n]])
+            elif n in self._aliases.substitutions:
+                add(n, self._aliases.substitutions[n])
+            elif n in L.dv_names:
+                add(n, L.dv[L.dv_names.index(n)])
+        for k, u in enumerate(red.unknowns):
+            add(u.name, u.sym)
+        for n, e in self._aliases.substitutions.items():
+            add(n, e)
+        out = _vcat(exprs)
+        if L.pre:
+            out = ca.substitute(out, ca.vertcat(*L.pre), ca.vertcat(*L.dv))
+        # anything left symbolic that is not an argument is an internal error
+        self.output_names = names
+        self._output_index = {n: k for k, n in enumerate(names)}
+        self.f_out = ca.Function("outputs", [L.W, L.P, L.D, L.U, L.t], [out], ["w", "p", "d", "u", "t"], ["y"])
+
+    # ------------------------------------------------------------ integrators
+    def _partition(self, dummies):
+        red = self.reduced
+        states = red.states(dummies)
+        algs = red.algebraics(dummies)
+        return states, algs
+
+    def integrator(self, dummies, n_out: int, opts_key: tuple):
+        """IDAS integrator over ``n_out`` unit intervals of scaled time (cached)."""
+        key = (dummies, n_out, opts_key)
+        if key in self._integrators:
+            return self._integrators[key]
+        dae = self._dae_function(dummies)
+        opts = dict(opts_key)
+        integ = ca.integrator(f"idas_{n_out}", "idas", dae, 0.0, [float(k + 1) for k in range(n_out)], opts)
+        self._integrators[key] = integ
+        return integ
+
+    def _dae_function(self, dummies):
+        key = ("dae", dummies)
+        if key in self._integrators:
+            return self._integrators[key]
+        L, red = self.layout, self.reduced
+        states, algs = self._partition(dummies)
+        x = _vcat([L.w[j] for j in states])
+        z = _vcat([L.w[j] for j in algs])
+        tau, dt, c = ca.SX.sym("tau"), ca.SX.sym("dt"), ca.SX.sym("c")
+        pd = ca.vertcat(L.P, L.D)
+        uu = ca.vertcat(dt, c, L.U)
+        tt = c + dt * tau
+        xdot = _vcat([L.w[red.var_deriv[j]] for j in states])
+        res = ca.substitute(self._res_expr, L.t, tt)
+        xdot = ca.substitute(xdot, L.t, tt)
+        dae = ca.Function("dae", [tau, x, z, pd, uu], [dt * xdot, res, ca.SX(0, 1), ca.SX(0, 1)],
+                          ["t", "x", "z", "p", "u"], ["ode", "alg", "quad", "zero"])
+        if self._codegen:
+            from .codegen import compiled
+            dae = compiled(dae)
+        self._integrators[key] = dae
+        return dae
+
+    def zsolver(self, dummies):
+        """Newton solver for the algebraic unknowns given states (consistent re-initialization)."""
+        if dummies in self._zsolvers:
+            return self._zsolvers[dummies]
+        L = self.layout
+        states, algs = self._partition(dummies)
+        x = _vcat([L.w[j] for j in states])
+        z = _vcat([L.w[j] for j in algs])
+        prm = ca.vertcat(x, L.P, L.D, L.U, L.t)
+        if z.numel() == 0:
+            fn = None
+        else:
+            fn = ca.rootfinder("zsolve", "newton", {"x": z, "p": prm, "g": self._res_expr},
+                               {"abstol": 1e-12, "max_iter": 50, "error_on_fail": True})
+        self._zsolvers[dummies] = fn
+        return fn
+
+    # ---------------------------------------------------------------- public
+    def parameters(self) -> dict:
+        """Tunable parameters: dotted path -> default value (changeable without recompiling)."""
+        return {n: float(v) for n, v in zip(self.layout.p_names, self.layout.p_values)}
+
+    def parameter_info(self) -> list:
+        return list(self.flat.parameters)
+
+    def inputs(self) -> list[str]:
+        return [n for n, *_ in self.layout.inputs]
+
+    def outputs(self) -> list[str]:
+        return list(self.flat.outputs)
+
+    def variables(self) -> list:
+        """Every recorded quantity as ``VariableInfo(name, kind, unit, description)``.
+
+        ``kind`` is one of state, algebraic, discrete, input, output, alias.
+        """
+        red = self.reduced
+        states = set(red.states())
+        out = []
+        outputs = set(self.flat.outputs)
+        wkind = {}
+        for k, u in enumerate(red.unknowns):
+            wkind[u.name] = "state" if k in states else "algebraic"
+        for n in self.output_names:
+            info = self._var_info.get(n)
+            unit = info.unit if info else ""
+            desc = info.description if info else ""
+            if n in outputs:
+                kind = "output"
+            elif info is not None and info.kind == "input":
+                kind = "input"
+            elif n in self.layout.dv_names:
+                kind = "discrete"
+            elif n in wkind:
+                kind = wkind[n]
+            else:
+                kind = "alias"
+            out.append(VariableInfo(n, kind, unit, desc))
+        return out
+
+    def states(self) -> list[str]:
+        return [self.reduced.unknowns[j].name for j in self.reduced.states()]
+
+    def events(self) -> list[str]:
+        """Event sources: relations (zero crossings) and when clauses."""
+        out = [f"{c or '(root)'}: {d}" for c, d in self.relation_info]
+        out += [f"{w.component or '(root)'}: when {w.description or w.condition}" for w in self.flat.whens]
+        return out
+
+    def summary(self) -> str:
+        """Human-readable summary: components, equation counts, states, events, inputs, outputs."""
+        red = self.reduced
+        comp_counts = {}
+        for path, cls in self._component_classes.items():
+            comp_counts[cls] = comp_counts.get(cls, 0) + 1
+        states = self.states()
+        lines = [f"Model {self.name}",
+                 f"  components: {len(self._component_classes)} ("
+                 + ", ".join(f"{n} {c}" for c, n in sorted(comp_counts.items())) + ")",
+                 f"  flat system: {self._stats['flat_equations']} equations, "
+                 f"{self._stats['flat_unknowns']} unknowns; {self._stats['alias_removed']} removed as aliases",
+                 f"  reduced system: {len(red.equations)} equations "
+                 f"({red.n_differentiated} differentiated for index reduction), {len(red.unknowns)} unknowns",
+                 f"  states ({len(states)}): " + ", ".join(states[:30]) + (" ..." if len(states) > 30 else ""),
+                 f"  algebraic unknowns: {len(red.unknowns) - len(states)}",
+                 f"  discrete variables ({len(self.layout.dv_names)}): " + ", ".join(self.layout.dv_names[:20]),
+                 f"  events: {len(self.relation_info)} zero-crossing relations, {len(self.flat.whens)} when clauses",
+                 f"  parameters: {len(self.layout.p_names)} tunable",
+                 f"  inputs ({len(self.layout.inputs)}): " + ", ".join(self.inputs()),
+                 f"  outputs ({len(self.flat.outputs)}): " + ", ".join(self.flat.outputs[:30])]
+        if self._timings:
+            lines.append(f"  compile time: {self._timings.get('total', 0.0):.3f} s")
+        if self._warnings:
+            lines.append(f"  warnings: {len(self._warnings)} (model.warnings())")
+        return "\n".join(lines)
+
+    def warnings(self) -> list[str]:
+        return list(self._warnings)
+
+    def __repr__(self):
+        return f"<vlvl.Model {self.name}: {len(self.states())} states, {len(self.reduced.equations)} equations>"
+
+    def parameter_vector(self, params: dict | None) -> np.ndarray:
+        """Default parameter values with overrides by dotted path; bounds are checked."""
+        p = self.layout.p_values.copy()
+        if not params:
+            return p
+        index = {n: k for k, n in enumerate(self.layout.p_names)}
+        info = {fp.name: fp for fp in self.flat.parameters}
+        for key, val in params.items():
+            keys = [key] if key in index else [n for n in index if n.startswith(key + "[")]
+            if not keys:
+                if key in self.flat.bound_parameters:
+                    raise ParameterError(f"parameter '{key}' is bound to another parameter and not tunable")
+                close = [n for n in index if n.rsplit(".", 1)[-1] == key.rsplit(".", 1)[-1]][:5]
+                raise ParameterError(f"unknown parameter '{key}'" +
+                                     (f"; did you mean {', '.join(close)}?" if close else "") +
+                                     " (structural parameters need a new compile)")
+            vals = np.broadcast_to(np.asarray(val, dtype=float), (len(keys),)) if len(keys) > 1 \
+                else [float(val)]
+            for n, v in zip(keys, vals):
+                fp = info[n]
+                if not np.isfinite(v):
+                    raise ParameterError(f"parameter '{n}' = {v} is not finite")
+                if fp.min is not None and v < fp.min:
+                    raise ParameterError(f"parameter '{n}' = {v} is below its minimum {fp.min} {fp.unit}")
+                if fp.max is not None and v > fp.max:
+                    raise ParameterError(f"parameter '{n}' = {v} is above its maximum {fp.max} {fp.unit}")
+                p[index[n]] = v
+        return p
+
+    def simulate(self, t_end: float = 1.0, dt_out: float | None = None, *, inputs=None, params=None,
+                 start=None, t_start: float = 0.0, rtol: float = 1e-8, atol: float = 1e-10,
+                 progress: bool = False, max_events: int = 100000, event_rows: bool = True,
+                 detect_dt: float | None = None, chunk: int = 256):
+        """Simulate from ``t_start`` to ``t_end``; returns a :class:`~vlvl.core.result.Result`.
+
+        Parameters
+        ----------
+        t_end, dt_out : float
+            End time and output grid step (s). Events are located exactly in
+            between and recorded as extra rows (left and right limits).
+        inputs : dict
+            Top-level input name -> constant, callable of t, or ``(t, values)`` table.
+        params, start : dict
+            Overrides by dotted path of parameter defaults and start values.
+        rtol, atol : float
+            IDAS relative and absolute tolerances.
+        detect_dt : float, optional
+            Spacing of zero-crossing checks (default ``dt_out``, at most 1/100 of the span).
+        """
+        from .simulator import Simulation
+        sim = Simulation(self, t_start=t_start, t_end=t_end, dt_out=dt_out, inputs=inputs, params=params,
+                         start=start, rtol=rtol, atol=atol, progress=progress, max_events=max_events,
+                         event_rows=event_rows, detect_dt=detect_dt, chunk=chunk)
+        return sim.run()
+
+    def export_fmu(self, path, fmi_version: str = "2.0", kind: str = "cs"):
+        """Export an FMU. Not available in this version (see docs/architecture.md)."""
+        from .errors import VlvlError
+        raise VlvlError("FMU export is not implemented yet in this version of vlvl")

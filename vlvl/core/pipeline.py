@@ -1,0 +1,141 @@
+"""``vlvl.compile``: flatten -> inputs -> relations -> aliases -> structure -> index reduction -> functions.
+
+Every stage's product is kept on the returned :class:`~vlvl.core.model.Model`
+(``model.flat``, ``model.reduced``) so it can be printed and tested on its own.
+All CasADi functions are built here, once; simulations only evaluate them.
+"""
+from __future__ import annotations
+
+import time as _time
+
+import casadi as ca
+import numpy as np
+
+from .alias import AliasResult, apply_substitution, eliminate_aliases, eliminate_derivative_aliases
+from .errors import ModelDefinitionError, StructuralError
+from .flatten import flatten
+from .index_reduction import reduce_index
+from .relations import RelationExtractor
+from .model import Model, SymbolLayout
+
+
+def _topo_discrete(deqs):
+    """Order discrete equations so that each uses values computed before it (cycles keep order)."""
+    names = {d.target: k for k, d in enumerate(deqs)}
+    deps = [{names[s.name()] for s in ca.symvar(d.expr) if s.name() in names and names[s.name()] != k}
+             for k, d in enumerate(deqs)]
+    order, state = [], [0] * len(deqs)
+    for k0 in range(len(deqs)):
+        stack = [(k0, iter(sorted(deps[k0])))]
+        if state[k0]:
+            continue
+        state[k0] = 1
+        while stack:
+            k, it = stack[-1]
+            nxt = next(it, None)
+            if nxt is None:
+                stack.pop()
+                state[k] = 2
+                order.append(k)
+            elif state[nxt] == 0:
+                state[nxt] = 1
+                stack.append((nxt, iter(sorted(deps[nxt]))))
+    return [deqs[k] for k in order]
+
+
+def compile(component, *, name: str | None = None, codegen: bool = False) -> Model:  # noqa: A001
+    """Compile a component tree into an immutable, reusable :class:`Model`.
+
+    Parameters
+    ----------
+    component : Component
+        The root of the model (an assembly or a vehicle).
+    name : str, optional
+        Model name (default: the root's class name).
+    codegen : bool
+        Compile the DAE functions to C with the system compiler (cached on
+        disk by content hash) for faster simulation. Falls back to the pure
+        CasADi path if no compiler is available.
+    """
+    timings = {}
+    t_start = _time.perf_counter()
+    flat = flatten(component)
+    timings["flatten"] = _time.perf_counter() - t_start
+    t = flat.t
+    n_flat_eqs = len(flat.equations)
+    n_flat_vars = sum(1 for v in flat.variables if v.kind == "continuous")
+    all_names = [v.name for v in flat.variables]
+    var_info = {v.name: v for v in flat.variables}
+
+    # ---- inputs become a + b*t (real) or a discrete value (boolean/integer)
+    tstage = _time.perf_counter()
+    real_inputs, disc_inputs = [], []
+    src, dst = [], []
+    input_expr = {}
+    for v in flat.inputs:
+        if v.vtype == "real":
+            a, b = ca.SX.sym(f"{v.name}#a"), ca.SX.sym(f"{v.name}#b")
+            real_inputs.append((v, a, b))
+            input_expr[v.name] = a + b * t
+            src.append(v.sym)
+            dst.append(a + b * t)
+            if v.name in flat.der:
+                src.append(flat.der.pop(v.name))
+                dst.append(b)
+        else:
+            s = ca.SX.sym(f"{v.name}#v")
+            disc_inputs.append((v, s))
+            input_expr[v.name] = s
+            src.append(v.sym)
+            dst.append(s)
+    flat.relations = []
+    apply_substitution(flat, ca.vertcat(*src), ca.vertcat(*dst)) if src else None
+    flat.variables = [v for v in flat.variables if v.kind != "input"]
+
+    # ---- relations -> events
+    continuous = {v.name for v in flat.variables if v.kind == "continuous"}
+    continuous |= {s.name() for s in flat.der.values()} | {"time"}
+    rx = RelationExtractor(continuous)
+    res = rx.rewrite_attributed([e.res for e in flat.equations], [e.component for e in flat.equations])
+    for e, r in zip(flat.equations, res):
+        e.res = r if r is not None else ca.SX(0.0)
+    dres = rx.rewrite_attributed([d.expr for d in flat.discrete_equations],
+                                 [d.component for d in flat.discrete_equations])
+    for d, r in zip(flat.discrete_equations, dres):
+        d.expr = r if r is not None else ca.SX(0.0)
+    conds = rx.rewrite_attributed([w.condition for w in flat.whens], [w.component for w in flat.whens])
+    for w, c in zip(flat.whens, conds):
+        w.condition = c if c is not None else ca.SX(0.0)
+    flat.relations = rx.relations
+    timings["relations"] = _time.perf_counter() - tstage
+
+    # ---- alias elimination
+    tstage = _time.perf_counter()
+    aliases = eliminate_aliases(flat, keep_names=set())
+    eliminate_derivative_aliases(flat, aliases, keep_names=set())
+    timings["alias"] = _time.perf_counter() - tstage
+
+    # ---- structure + index reduction
+    tstage = _time.perf_counter()
+    input_slopes = {}
+    red = reduce_index(flat, t, input_slopes)
+    timings["index_reduction"] = _time.perf_counter() - tstage
+
+    # ---- symbol layout and functions
+    tstage = _time.perf_counter()
+    layout = SymbolLayout.build(flat, red, real_inputs, disc_inputs)
+    model = Model._create(
+        name=name or flat.name, component=component, flat=flat, reduced=red, layout=layout,
+        aliases=aliases, input_expr=input_expr, all_names=all_names, var_info=var_info,
+        discrete_order=_topo_discrete(flat.discrete_equations),
+        stats={"flat_equations": n_flat_eqs, "flat_unknowns": n_flat_vars,
+               "alias_removed": aliases.removed_equations,
+               "relations": len(flat.relations), "whens": len(flat.whens),
+               "differentiated_equations": red.n_differentiated},
+        codegen=codegen)
+    timings["functions"] = _time.perf_counter() - tstage
+    timings["total"] = _time.perf_counter() - t_start
+    model._timings.update(timings)
+    for w in rx.warnings:
+        model._warnings.append(w)
+    return model

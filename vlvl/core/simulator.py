@@ -1,0 +1,486 @@
+"""The simulation loop: IDAS on continuous segments, exact event handling in between.
+
+Mechanism (owned by vlvl; CasADi's experimental integrator events are not used):
+
+* The index-1 DAE is integrated in scaled time: each output interval is one
+  unit of ``tau`` and ``t = c_k + dt_k * tau``, so one CasADi IDAS integrator
+  serves every grid without rebuilding; uniform intervals do not restart IDAS.
+* After each chunk every zero-crossing indicator is checked at every
+  detection point, in both directions, against the current relation values.
+  A cubic Hermite test on indicator values and rates also catches a pair of
+  crossings inside one detection interval.
+* A crossing is localized by re-integrating its bracket on a sub-grid until
+  the bracket is below ``event_tol``; the state right after the crossing is
+  kept, relations are updated and the event iteration (``when`` clauses,
+  ``reinit``, discrete equations, ``pre``) runs until nothing changes.
+  Chattering raises :class:`~vlvl.core.errors.ZenoError`.
+* Time events (input breakpoints, Boolean input switches) end a chunk exactly.
+* Any failure raises :class:`~vlvl.core.errors.SimulationError` with the
+  time, the component and the partial :class:`~vlvl.core.result.Result`.
+"""
+from __future__ import annotations
+
+import re
+import sys
+import time as _time
+
+import casadi as ca
+import numpy as np
+
+from .errors import InitializationError, SimulationError, VlvlError, ZenoError
+from .index_reduction import select_dummies, selection_quality
+from .initialization import solve_initial, start_vector
+from .inputs import InputSet
+from .result import Result
+
+_LEVELS = (1, 2, 4, 8, 16, 32, 64, 128, 256, 512, 1024)
+
+
+class _Progress:
+    def __init__(self, enabled, t0, t1):
+        self.enabled = enabled
+        self.t0, self.t1 = t0, t1
+        self.start = _time.perf_counter()
+        self.last = 0.0
+        self.shown = False
+
+    def update(self, t):
+        if not self.enabled:
+            return
+        now = _time.perf_counter()
+        if now - self.start < 1.0 or now - self.last < 0.2:
+            return
+        self.last = now
+        frac = (t - self.t0) / (self.t1 - self.t0) if self.t1 > self.t0 else 1.0
+        bar = "#" * int(30 * frac)
+        sys.stderr.write(f"\r  [{bar:<30}] {100 * frac:5.1f}%  t = {t:.3f} s  wall {now - self.start:.1f} s")
+        sys.stderr.flush()
+        self.shown = True
+
+    def close(self):
+        if self.shown:
+            sys.stderr.write("\n")
+            sys.stderr.flush()
+
+
+class Simulation:
+    """One run of a compiled model. Holds all numeric state; the model stays immutable."""
+
+    def __init__(self, model, *, t_start, t_end, dt_out, inputs, params, start, rtol, atol, progress,
+                 max_events, event_rows, detect_dt, chunk):
+        if not (np.isfinite(t_start) and np.isfinite(t_end)) or t_end <= t_start:
+            raise VlvlError(f"simulate(): t_end ({t_end}) must be finite and greater than t_start ({t_start})")
+        self.m = model
+        self.t0, self.t1 = float(t_start), float(t_end)
+        span = self.t1 - self.t0
+        self.dt_out = float(dt_out) if dt_out else span / 500.0
+        if self.dt_out <= 0:
+            raise VlvlError("simulate(): dt_out must be positive")
+        self.detect_dt = float(detect_dt) if detect_dt else min(self.dt_out, span / 100.0)
+        self.rtol, self.atol = float(rtol), float(atol)
+        self.params_in = params
+        self.p = model.parameter_vector(params)
+        self.start = start
+        self.inputs = InputSet(model.layout, inputs, self.t0, self.t1)
+        self.progress = _Progress(progress, self.t0, self.t1)
+        self.max_events = max_events
+        self.event_rows = event_rows
+        self.chunk = max(1, min(int(chunk), _LEVELS[-1]))
+        self.event_tol = 1e-10
+        self.opts_key = (("abstol", self.atol), ("reltol", self.rtol), ("max_num_steps", 100000),
+                         ("calc_ic", True), ("disable_internal_warnings", True))
+        # outputs
+        self.rows_t, self.rows_w, self.rows_d, self.rows_u = [], [], [], []
+        self.events = []
+        self.stats = {"steps": 0, "residual_evaluations": 0, "jacobian_evaluations": 0, "integrator_calls": 0,
+                      "events": 0, "state_events": 0, "time_events": 0, "event_iterations": 0,
+                      "state_reselections": 0}
+        L = model.layout
+        self.nv, self.nr, self.nc = len(L.dv), len(L.r), len(L.c)
+        self.strict = model.relation_strict
+
+    # ------------------------------------------------------------------ helpers
+    def _grid(self):
+        n = int(np.floor((self.t1 - self.t0) / self.dt_out + 1e-9))
+        g = self.t0 + self.dt_out * np.arange(n + 1)
+        if self.t1 - g[-1] > 1e-9 * self.dt_out:
+            g = np.append(g, self.t1)
+        else:
+            g[-1] = self.t1
+        return g
+
+    def _rel_from_g(self, g, r_old, crossed=None):
+        """Relation values from indicators, with hysteresis around zero."""
+        eps = 1e-12
+        r = np.where(self.strict, g > 0, g >= 0).astype(float)
+        if r_old is not None:
+            near = np.abs(g) <= eps
+            r[near] = r_old[near]
+        if crossed is not None:
+            for i, val in crossed.items():
+                r[i] = val
+        return r
+
+    def _d(self, dv, r, c):
+        return np.concatenate([dv, r, c])
+
+    def _record(self, t, w, d, u):
+        self.rows_t.append(t)
+        self.rows_w.append(w.copy())
+        self.rows_d.append(d.copy())
+        self.rows_u.append(u.copy())
+
+    def _component_of_failure(self, w, d, u, t):
+        """Name the component whose equations are not finite or most violated."""
+        try:
+            F = np.asarray(self.m.f_res(w, self.p, d, u, t)).ravel()
+        except Exception:  # noqa: BLE001
+            return None
+        eqs = self.m.reduced.equations
+        bad = np.flatnonzero(~np.isfinite(F))
+        if bad.size:
+            return eqs[bad[0]].component or "(root)"
+        if F.size:
+            return eqs[int(np.argmax(np.abs(F)))].component or "(root)"
+        return None
+
+    def _fail(self, msg, t, w=None, d=None, u=None, exc=None):
+        comp = self._component_of_failure(w, d, u, t) if w is not None else None
+        res = self._result(partial=True)
+        text = f"simulation of {self.m.name} failed at t = {t:.9g} s"
+        if comp:
+            text += f" (component {comp})"
+        text += f": {msg}"
+        self.progress.close()
+        err = SimulationError(text, time=t, component=comp, result=res)
+        raise err from exc
+
+    # ------------------------------------------------------------------ init
+    def initialize(self):
+        m = self.m
+        L = m.layout
+        grid = self._grid()
+        self.inputs.prepare(np.union1d(grid, np.linspace(self.t0, self.t1, 2001)))
+        u0 = self.inputs.vector(self.t0, min(self.t0 + self.detect_dt, self.t1))
+        w_start, fixed = start_vector(m, self.start)
+        dv = L.dv_start.copy()
+        c = np.ones(self.nc)          # when conditions true at start do not fire (Modelica)
+        r = np.zeros(self.nr)
+        g = np.asarray(m.f_ind(w_start, self.p, self._d(dv, r, c), u0, self.t0)).ravel()
+        r = self._rel_from_g(g, None)
+        w = w_start
+        for it in range(30):
+            d = self._d(dv, r, c)
+            w = solve_initial(m, self.p, d, u0, self.t0, w, fixed)
+            dv_new, cond, _, _ = [np.asarray(x).ravel() for x in m.f_event(w, self.p, d, u0, self.t0)]
+            g = np.asarray(m.f_ind(w, self.p, self._d(dv_new, r, cond), u0, self.t0)).ravel()
+            r_new = self._rel_from_g(g, r)
+            if np.array_equal(dv_new, dv) and np.array_equal(r_new, r) and np.array_equal(cond, c):
+                break
+            dv, r, c = dv_new, r_new, cond
+        else:
+            raise InitializationError("initialization: relations and discrete variables do not settle")
+        d = self._d(dv, r, c)
+        dummies = self._select(w, d, u0, self.t0)
+        return w, d, u0, dummies
+
+    def _jac_fn(self, w, d, u, t):
+        J = self.m.f_jac(w, self.p, d, u, t)
+
+        def at(rows, cols):
+            return np.asarray(J[rows, cols].full() if hasattr(J, "full") else J[rows, cols])
+        return at
+
+    def _select(self, w, d, u, t):
+        red = self.m.reduced
+        if not red.index_reduced:
+            return frozenset()
+        return select_dummies(red, self._jac_fn(w, d, u, t))
+
+    # ------------------------------------------------------------------ run
+    def run(self) -> Result:
+        wall0 = _time.perf_counter()
+        m = self.m
+        w, d, u, dummies = self.initialize()
+        self.dummies = dummies
+        self._record(self.t0, w, d, u)
+        t = self.t0
+        grid = self._grid()
+        dgrid = np.union1d(grid, np.arange(self.t0, self.t1, self.detect_dt))
+        dgrid = dgrid[np.concatenate([[True], np.diff(dgrid) > 1e-12 * max(1.0, abs(self.t1))])]
+        tevents = self.inputs.breakpoints(self.t0, self.t1)
+        out_set = set(np.round(grid, 12).tolist())
+        recent = []
+        try:
+            while t < self.t1 - 1e-14 * max(1.0, abs(self.t1)):
+                nxt_te = next((te for te in tevents if te > t + 1e-14 * max(1.0, abs(t))), self.t1)
+                rem = dgrid[(dgrid > t + 1e-13 * max(1.0, abs(t))) & (dgrid < nxt_te - 1e-13 * max(1.0, abs(nxt_te)))]
+                pts = np.append(rem, nxt_te) if len(rem) < self.chunk else rem[:self.chunk]
+                n = max(k for k in _LEVELS if k <= len(pts))
+                pts = pts[:n]
+                W, ok_upto = self._integrate(t, w, d, pts)
+                if W is None:
+                    continue
+                # event detection on the chunk
+                hit = self._detect(t, w, d, pts, W)
+                if hit is None:
+                    for k, tk in enumerate(pts):
+                        if self._is_output(tk, out_set):
+                            self._record(tk, W[:, k], d, self.inputs.vector(tk, tk))
+                    t, w = float(pts[-1]), W[:, -1].copy()
+                    if abs(t - nxt_te) <= 1e-13 * max(1.0, abs(t)) and t < self.t1:
+                        u = self.inputs.vector(t, min(t + self.detect_dt, self.t1))
+                        w, d = self._event(t, w, d, u, {}, "time event (input)")
+                        self.stats["time_events"] += 1
+                else:
+                    k, te, we, crossed = hit
+                    for j in range(k):
+                        if self._is_output(pts[j], out_set):
+                            self._record(pts[j], W[:, j], d, self.inputs.vector(pts[j], pts[j]))
+                    u = self.inputs.vector(te, min(te + self.detect_dt, self.t1))
+                    desc = "; ".join(f"{m.relation_info[i][0] or '(root)'}: {m.relation_info[i][1]}"
+                                     f" becomes {'true' if v else 'false'}" for i, v in crossed.items())
+                    w, d = self._event(te, we, d, u, crossed, desc)
+                    self.stats["state_events"] += 1
+                    t = te
+                    recent.append(te)
+                    if len(recent) > 100:
+                        recent.pop(0)
+                        if recent[-1] - recent[0] < 1e-9 * max(1.0, abs(te)) + 1e-6 * self.dt_out:
+                            self._zeno(te, w, d, u)
+                self._maybe_reselect(t, w, d)
+                self.progress.update(t)
+        except SimulationError:
+            raise
+        except VlvlError as exc:
+            self._fail(str(exc), t, w, d, u, exc)
+        self.progress.close()
+        self.stats["wall_time"] = _time.perf_counter() - wall0
+        self.stats["real_time_factor"] = (self.t1 - self.t0) / self.stats["wall_time"] \
+            if self.stats["wall_time"] > 0 else float("inf")
+        return self._result()
+
+    def _is_output(self, tk, out_set):
+        return round(float(tk), 12) in out_set
+
+    def _zeno(self, te, w, d, u):
+        res = self._result(partial=True)
+        self.progress.close()
+        raise ZenoError(f"simulation of {self.m.name} stopped at t = {te:.9g} s: chattering (Zeno) behaviour, "
+                        f"more than 100 events in a vanishing time window; last event: {self.events[-1][1]}",
+                        time=te, component=self.events[-1][1].split(":")[0], result=res)
+
+    # ------------------------------------------------------------------ integration
+    def _call(self, t, w, d, pts):
+        m = self.m
+        n = len(pts)
+        states, algs = m._partition(self.dummies)
+        integ = m.integrator(self.dummies, n, self.opts_key)
+        tk = np.concatenate([[t], pts])
+        dt = np.diff(tk)
+        c = tk[:-1] - dt * np.arange(n)
+        U = np.zeros((2 + len(m.layout.uin), n))
+        U[0], U[1] = dt, c
+        if m.layout.uin:
+            for k in range(n):
+                U[2:, k] = self.inputs.vector(tk[k], tk[k + 1])
+        pd = np.concatenate([self.p, d])
+        out = integ(x0=w[states], z0=w[algs], p=pd, u=U)
+        st = integ.stats()
+        self.stats["steps"] += int(st.get("nsteps", 0))
+        self.stats["residual_evaluations"] += int(st.get("nfevals", 0))
+        self.stats["jacobian_evaluations"] += int(st.get("nlinsetups", 0))
+        self.stats["integrator_calls"] += 1
+        W = np.zeros((len(w), n))
+        W[states, :] = np.asarray(out["xf"]).reshape(len(states), n)
+        W[algs, :] = np.asarray(out["zf"]).reshape(len(algs), n)
+        return W
+
+    def _integrate(self, t, w, d, pts):
+        try:
+            return self._call(t, w, d, pts), len(pts)
+        except RuntimeError as exc:
+            msg = str(exc)
+            if len(pts) > 1:
+                # integrate a shorter stretch: an event inside may have made the frozen model invalid
+                half = max(k for k in _LEVELS if k < len(pts))
+                try:
+                    return self._call(t, w, d, pts[:half]), half
+                except RuntimeError:
+                    pass
+                try:
+                    return self._call(t, w, d, pts[:1]), 1
+                except RuntimeError as exc2:
+                    msg = str(exc2)
+            m_t = re.search(r"t = ([-+0-9.eE]+)", msg)
+            detail = re.findall(r'(IDA\w+|"[A-Z_]+")', msg)
+            self._fail(f"IDAS could not integrate beyond this point ({', '.join(detail[:2]) or msg.splitlines()[-1]})",
+                       t, w, d, self.inputs.vector(t, t), exc)
+
+    # ------------------------------------------------------------------ events
+    def _signs(self, g):
+        return np.where(self.strict, g > 0, g >= 0)
+
+    def _crossings(self, g0, g1, r, gd0=None, gd1=None, h=None):
+        """Relations whose value differs from the sign at the interval end, or dip inside it."""
+        s1 = self._signs(g1).astype(float)
+        changed = np.flatnonzero((s1 != r) & (np.abs(g1) > 1e-12))
+        if changed.size:
+            return changed, True
+        if gd0 is None or h is None:
+            return changed, False
+        # cubic Hermite check for a pair of crossings within the interval
+        same = (np.sign(g0) == np.sign(g1)) & (np.abs(g0) > 0)
+        sus = []
+        for i in np.flatnonzero(same):
+            p0, p1, m0, m1 = g0[i], g1[i], gd0[i] * h, gd1[i] * h
+            # extremum of the Hermite cubic on (0, 1)
+            a = 6 * p0 + 3 * m0 - 6 * p1 + 3 * m1
+            b = -6 * p0 - 4 * m0 + 6 * p1 - 2 * m1
+            cc = m0
+            roots = np.roots([a, b, cc]) if abs(a) > 1e-300 else ([-cc / b] if abs(b) > 1e-300 else [])
+            for s in np.real(roots[np.isreal(roots)]) if len(roots) else []:
+                if 0 < s < 1:
+                    val = (2 * s**3 - 3 * s**2 + 1) * p0 + (s**3 - 2 * s**2 + s) * m0 + \
+                          (-2 * s**3 + 3 * s**2) * p1 + (s**3 - s**2) * m1
+                    if np.sign(val) != np.sign(p0) and abs(val) > 1e-12:
+                        sus.append(i)
+                        break
+        return np.array(sus, dtype=int), False
+
+    def _detect(self, t, w, d, pts, W):
+        m = self.m
+        if self.nr == 0:
+            return None
+        r = d[self.nv:self.nv + self.nr]
+        tk = np.concatenate([[t], pts])
+        Wk = np.concatenate([w[:, None], W], axis=1)
+        n = len(tk)
+        U = np.stack([self.inputs.vector(tk[k], tk[min(k + 1, n - 1)]) if m.layout.uin else np.zeros(0)
+                      for k in range(n)], axis=1) if m.layout.uin else np.zeros((0, n))
+        fm = m.f_ind.map(n)
+        G = np.asarray(fm(Wk, self.p, d, U, tk)).reshape(self.nr, n)
+        GD = np.asarray(m.f_ind_dot.map(n)(Wk, self.p, d, U, tk)).reshape(self.nr, n)
+        for k in range(n - 1):
+            idx, sure = self._crossings(G[:, k], G[:, k + 1], r, GD[:, k], GD[:, k + 1], tk[k + 1] - tk[k])
+            if idx.size:
+                loc = self._localize(tk[k], Wk[:, k], tk[k + 1], d, r)
+                if loc is not None:
+                    te, we, crossed = loc
+                    return k, te, we, crossed
+        return None
+
+    def _localize(self, a, wa, b, d, r):
+        """Shrink [a, b] around the first crossing; return (t_e, w_e, {relation: new value})."""
+        m = self.m
+        nsub = 16
+        found = None
+        for level in range(12):
+            pts = np.linspace(a, b, nsub + 1)[1:]
+            W = self._call(a, wa, d, pts)
+            tk = np.concatenate([[a], pts])
+            Wk = np.concatenate([wa[:, None], W], axis=1)
+            U = np.stack([self.inputs.vector(tk[k], tk[min(k + 1, nsub)]) for k in range(nsub + 1)], axis=1) \
+                if m.layout.uin else np.zeros((0, nsub + 1))
+            G = np.asarray(m.f_ind.map(nsub + 1)(Wk, self.p, d, U, tk)).reshape(self.nr, nsub + 1)
+            hit = None
+            for k in range(nsub):
+                s1 = self._signs(G[:, k + 1]).astype(float)
+                ch = np.flatnonzero((s1 != r) & (np.abs(G[:, k + 1]) > 1e-12))
+                if ch.size:
+                    hit = (k, ch, s1)
+                    break
+            if hit is None:
+                return found
+            k, ch, s1 = hit
+            a, b = tk[k], tk[k + 1]
+            wa = Wk[:, k]
+            found = (b, Wk[:, k + 1].copy(), {int(i): float(s1[i]) for i in ch})
+            if b - a <= self.event_tol * max(1.0, abs(b)):
+                break
+        return found
+
+    def _event(self, t, w, d, u, crossed, desc):
+        """Event iteration at time t; returns the right-limit (w, d)."""
+        m = self.m
+        self.stats["events"] += 1
+        if self.stats["events"] > self.max_events:
+            self._fail(f"more than max_events={self.max_events} events", t, w, d, u)
+        dv = d[:self.nv].copy()
+        r = d[self.nv:self.nv + self.nr].copy()
+        c = d[self.nv + self.nr:].copy()
+        if self.event_rows:
+            self._record(t, w, d, u)
+        r = self._rel_from_g(np.asarray(m.f_ind(w, self.p, d, u, t)).ravel(), r, crossed)
+        fired_any = []
+        for it in range(100):
+            self.stats["event_iterations"] += 1
+            dd = self._d(dv, r, c)
+            w = self._consistent(t, w, dd, u)
+            dv_new, cond, fire, w_new = [np.asarray(x).ravel() for x in m.f_event(w, self.p, dd, u, t)]
+            if np.any(fire):
+                fired_any += [m.flat.whens[j].component or "(root)" for j in np.flatnonzero(fire)]
+            reinit = not np.array_equal(w_new, w)
+            g = np.asarray(m.f_ind(w_new, self.p, self._d(dv_new, r, cond), u, t)).ravel()
+            r_new = self._rel_from_g(g, r)
+            if not reinit and not np.any(fire) and np.array_equal(dv_new, dv) and np.array_equal(r_new, r) \
+                    and np.array_equal(cond, c):
+                break
+            dv, c, r = dv_new, cond, r_new
+            if reinit:
+                w = w_new
+        else:
+            self._fail("event iteration does not converge (discrete variables keep changing)", t, w, d, u)
+        d = self._d(dv, r, c)
+        w = self._consistent(t, w, d, u)
+        text = desc + (f"; when fired in {', '.join(sorted(set(fired_any)))}" if fired_any else "")
+        self.events.append((float(t), text))
+        self._record(t, w, d, u)
+        return w, d
+
+    def _consistent(self, t, w, d, u):
+        """Re-solve the algebraic unknowns for the given states (after reinit or mode change)."""
+        m = self.m
+        solver = m.zsolver(self.dummies)
+        if solver is None:
+            return w
+        states, algs = m._partition(self.dummies)
+        prm = np.concatenate([w[states], self.p, d, u, [t]])
+        try:
+            z = np.asarray(solver(w[algs], prm)).ravel()
+        except RuntimeError as exc:
+            self._fail("no consistent algebraic solution after the event (the new mode is singular)",
+                       t, w, d, u, exc)
+        w = w.copy()
+        w[algs] = z
+        return w
+
+    def _maybe_reselect(self, t, w, d):
+        red = self.m.reduced
+        if not red.index_reduced:
+            return
+        u = self.inputs.vector(t, t)
+        jac = self._jac_fn(w, d, u, t)
+        q = selection_quality(red, self.dummies, jac)
+        if q < 0.1:
+            new = select_dummies(red, jac)
+            if new != self.dummies:
+                self.dummies = new
+                self.stats["state_reselections"] += 1
+
+    # ------------------------------------------------------------------ result
+    def _result(self, partial=False):
+        m = self.m
+        n = len(self.rows_t)
+        if n == 0:
+            Y = np.zeros((0, len(m.output_names)))
+        else:
+            Wm = np.stack(self.rows_w, axis=1)
+            Dm = np.stack(self.rows_d, axis=1) if m.layout.nd else np.zeros((0, n))
+            Um = np.stack(self.rows_u, axis=1) if m.layout.uin else np.zeros((0, n))
+            Y = np.asarray(m.f_out.map(n)(Wm, self.p, Dm, Um, np.array(self.rows_t))).reshape(-1, n).T
+        stats = dict(self.stats)
+        stats["partial"] = partial
+        units = {n_: (m._var_info[n_].unit if n_ in m._var_info else "") for n_ in m.output_names}
+        return Result(m.name, np.array(self.rows_t), m.output_names, Y, self.events, stats,
+                      params=dict(zip(m.layout.p_names, self.p)), units=units)

@@ -1,0 +1,1 @@
+"""1-D mechanics: translational and rotational domains (MSL Mechanics.Translational/Rotational)."""

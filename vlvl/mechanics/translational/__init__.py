@@ -1,0 +1,13 @@
+"""1-D translational mechanics: connector ``Flange(s, f)``.
+
+Sign convention (MSL): ``f`` is the force acting on the component at the
+flange, positive in the direction of ``s``; ``s_rel = flange_b.s - flange_a.s``.
+"""
+from .interfaces import Flange, PartialCompliant, PartialRigid, PartialTwoFlanges
+from .components import Damper, Fixed, Mass, Spring, SpringDamper
+from .sources import Force, Position
+from .sensors import PositionSensor, SpeedSensor, ForceSensor
+
+__all__ = ["Flange", "PartialCompliant", "PartialRigid", "PartialTwoFlanges", "Damper", "Fixed",
+           "Mass", "Spring", "SpringDamper", "Force", "Position", "PositionSensor", "SpeedSensor",
+           "ForceSensor"]

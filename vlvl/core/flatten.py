@@ -295,7 +295,7 @@ def flatten(root: Component) -> FlatDAE:
             if not isinstance(decl, Parameter) or decl.structural:
                 continue
             val = comp._param_values.get(key)
-            path = comp._path_or_class(key)
+            path = _qual(comp, key)
             if val is None:
                 raise ParameterError(f"{path}: required parameter has no value"
                                      + (f" ({decl.description})" if decl.description else ""))
@@ -318,7 +318,7 @@ def flatten(root: Component) -> FlatDAE:
             st = comp._starts.get(key)
             start = st.value if isinstance(st, Start) else decl.start
             fixed = st.fixed if isinstance(st, Start) else decl.fixed
-            add_var(comp, key, comp._path_or_class(key), decl.shape,
+            add_var(comp, key, _qual(comp, key), decl.shape,
                     kind="discrete" if decl.discrete else "continuous", vtype=decl.vtype,
                     unit=decl.unit, description=decl.description, start=start, fixed=fixed,
                     nominal=decl.nominal, min=decl.min, max=decl.max)
@@ -386,7 +386,7 @@ def flatten(root: Component) -> FlatDAE:
     for comp, key, val in pending:
         expr = resolve_binding(comp, key, val)
         syms[id(comp)][key] = expr
-        flat.bound_parameters[comp._path_or_class(key)] = expr
+        flat.bound_parameters[_qual(comp, key)] = expr
 
     # equations
     ctx = FlattenContext(flat, varmap, param_names)
@@ -407,6 +407,11 @@ def flatten(root: Component) -> FlatDAE:
         for c in comps:
             c.__dict__["_syms"] = None
     return flat
+
+
+def _qual(comp, key):
+    """Dotted name of a member: ``path.key``, or just ``key`` on the root."""
+    return f"{comp.path}.{key}" if comp.path else key
 
 
 def _value(conn, syms, key=None):

@@ -87,8 +87,9 @@ class Simulation:
         self.event_rows = event_rows
         self.chunk = max(1, min(int(chunk), _LEVELS[-1]))
         self.event_tol = 1e-10
-        self.opts_key = (("abstol", self.atol), ("reltol", self.rtol), ("max_num_steps", 100000),
-                         ("calc_ic", True), ("disable_internal_warnings", True))
+        self.opts_key = (("abstol", self.atol), ("reltol", self.rtol), ("max_num_steps", 20000),
+                         ("calc_ic", True), ("disable_internal_warnings", True), ("show_eval_warnings", False))
+        self.cur_chunk = min(16, self.chunk)
         # outputs
         self.rows_t, self.rows_w, self.rows_d, self.rows_u = [], [], [], []
         self.events = []
@@ -215,12 +216,15 @@ class Simulation:
             while t < self.t1 - 1e-14 * max(1.0, abs(self.t1)):
                 nxt_te = next((te for te in tevents if te > t + 1e-14 * max(1.0, abs(t))), self.t1)
                 rem = dgrid[(dgrid > t + 1e-13 * max(1.0, abs(t))) & (dgrid < nxt_te - 1e-13 * max(1.0, abs(nxt_te)))]
-                pts = np.append(rem, nxt_te) if len(rem) < self.chunk else rem[:self.chunk]
+                pts = np.append(rem, nxt_te) if len(rem) < self.cur_chunk else rem[:self.cur_chunk]
                 n = max(k for k in _LEVELS if k <= len(pts))
                 pts = pts[:n]
+                n_try = len(pts)
                 W, ok_upto = self._integrate(t, w, d, pts)
-                if W is None:
-                    continue
+                pts = pts[:ok_upto]
+                k_bad = self._first_bad_selection(pts, W, d)
+                if k_bad is not None:
+                    pts, W = pts[:k_bad + 1], W[:, :k_bad + 1]
                 # event detection on the chunk
                 hit = self._detect(t, w, d, pts, W)
                 if hit is None:
@@ -248,7 +252,13 @@ class Simulation:
                         recent.pop(0)
                         if recent[-1] - recent[0] < 1e-9 * max(1.0, abs(te)) + 1e-6 * self.dt_out:
                             self._zeno(te, w, d, u)
-                self._maybe_reselect(t, w, d)
+                if k_bad is not None or hit is not None:
+                    self._maybe_reselect(t, w, d)
+                # chunk length adapts: short after events or trouble, doubling while all is quiet
+                if hit is None and k_bad is None and ok_upto == n_try:
+                    self.cur_chunk = min(2 * self.cur_chunk, self.chunk)
+                else:
+                    self.cur_chunk = min(16, self.chunk)
                 self.progress.update(t)
         except SimulationError:
             raise
@@ -297,25 +307,33 @@ class Simulation:
         return W
 
     def _integrate(self, t, w, d, pts):
-        try:
-            return self._call(t, w, d, pts), len(pts)
-        except RuntimeError as exc:
-            msg = str(exc)
-            if len(pts) > 1:
-                # integrate a shorter stretch: an event inside may have made the frozen model invalid
-                half = max(k for k in _LEVELS if k < len(pts))
-                try:
-                    return self._call(t, w, d, pts[:half]), half
-                except RuntimeError:
-                    pass
-                try:
-                    return self._call(t, w, d, pts[:1]), 1
-                except RuntimeError as exc2:
-                    msg = str(exc2)
-            m_t = re.search(r"t = ([-+0-9.eE]+)", msg)
-            detail = re.findall(r'(IDA\w+|"[A-Z_]+")', msg)
-            self._fail(f"IDAS could not integrate beyond this point ({', '.join(detail[:2]) or msg.splitlines()[-1]})",
-                       t, w, d, self.inputs.vector(t, t), exc)
+        """Integrate over ``pts``; on failure retry on shorter stretches. Returns (W, n_done)."""
+        n = len(pts)
+        while True:
+            try:
+                return self._call(t, w, d, pts[:n]), n
+            except RuntimeError as exc:
+                if n > 1:
+                    # an event or a degenerate state selection inside may have broken the stretch
+                    n = max(k for k in _LEVELS if k < n)
+                    continue
+                msg = str(exc)
+                detail = re.findall(r'(IDA_\w+|"[A-Z_]+")', msg)
+                self._fail(f"IDAS could not integrate beyond this point "
+                           f"({', '.join(detail[:2]) or msg.strip().splitlines()[-1]})",
+                           t, w, d, self.inputs.vector(t, t), exc)
+
+    def _first_bad_selection(self, pts, W, d, threshold=0.2):
+        """First grid index where the dummy-derivative choice has become ill-conditioned."""
+        red = self.m.reduced
+        if not red.index_reduced:
+            return None
+        for k in range(len(pts)):
+            u = self.inputs.vector(pts[k], pts[k])
+            q = selection_quality(red, self.dummies, self._jac_fn(W[:, k], d, u, pts[k]))
+            if q < threshold:
+                return k
+        return None
 
     # ------------------------------------------------------------------ events
     def _signs(self, g):
@@ -338,8 +356,9 @@ class Simulation:
             a = 6 * p0 + 3 * m0 - 6 * p1 + 3 * m1
             b = -6 * p0 - 4 * m0 + 6 * p1 - 2 * m1
             cc = m0
-            roots = np.roots([a, b, cc]) if abs(a) > 1e-300 else ([-cc / b] if abs(b) > 1e-300 else [])
-            for s in np.real(roots[np.isreal(roots)]) if len(roots) else []:
+            roots = np.roots([a, b, cc]) if abs(a) > 1e-300 else \
+                np.array([-cc / b] if abs(b) > 1e-300 else [])
+            for s in np.real(roots[np.isreal(roots)]):
                 if 0 < s < 1:
                     val = (2 * s**3 - 3 * s**2 + 1) * p0 + (s**3 - 2 * s**2 + s) * m0 + \
                           (-2 * s**3 + 3 * s**2) * p1 + (s**3 - s**2) * m1
@@ -462,7 +481,7 @@ class Simulation:
         u = self.inputs.vector(t, t)
         jac = self._jac_fn(w, d, u, t)
         q = selection_quality(red, self.dummies, jac)
-        if q < 0.1:
+        if q < 0.5:
             new = select_dummies(red, jac)
             if new != self.dummies:
                 self.dummies = new

@@ -1,0 +1,184 @@
+"""Tests for vlvl.core.codegen: compiled externals with derivatives, disk cache, fallback."""
+import os
+import warnings
+
+import casadi as ca
+import numpy as np
+import pytest
+
+from vlvl.core import codegen
+
+needs_cc = pytest.mark.skipif(not codegen.compiler_available(), reason="no C compiler available")
+
+N_OUT = 40
+OPTS = {"abstol": 1e-10, "reltol": 1e-10, "max_num_steps": 20000, "calc_ic": True,
+        "disable_internal_warnings": True, "show_eval_warnings": False}
+
+
+def oscillator_dae(name="dae"):
+    """Damped oscillator with an algebraic force, in vlvl's time-scaled DAE scheme.
+
+    x = [pos, vel], z = [f], p = [k, d, a], u = [dt, c]; real time is c + dt*t.
+    """
+    t, x, z, p, u = ca.SX.sym("t"), ca.SX.sym("x", 2), ca.SX.sym("z"), ca.SX.sym("p", 3), ca.SX.sym("u", 2)
+    k, d, a = p[0], p[1], p[2]
+    dt, c = u[0], u[1]
+    treal = c + dt * t
+    ode = dt * ca.vertcat(x[1], -k * x[0] - d * x[1] + z)
+    alg = z - a * ca.sin(x[0]) * ca.cos(treal) - 0.1 * z ** 3
+    return ca.Function(name, [t, x, z, p, u], [ode, alg, ca.SX(0, 1), ca.SX(0, 1)],
+                       ["t", "x", "z", "p", "u"], ["ode", "alg", "quad", "zero"])
+
+
+def integrate(dae):
+    grid = [float(j + 1) for j in range(N_OUT)]
+    integ = ca.integrator("idas_test", "idas", dae, 0.0, grid, OPTS)
+    U = np.vstack([np.full(N_OUT, 0.1), np.arange(N_OUT) * 0.0])  # dt = 0.1, c = 0
+    out = integ(x0=[1.0, 0.0], z0=0.0, p=[4.0, 0.3, 0.5], u=U)
+    return integ, np.asarray(out["xf"]), np.asarray(out["zf"])
+
+
+@pytest.fixture
+def cache(tmp_path, monkeypatch):
+    monkeypatch.delenv("VLVL_CC", raising=False)
+    monkeypatch.setenv("VLVL_CACHE_DIR", str(tmp_path / "cg"))
+    codegen.reset_stats()
+    return tmp_path / "cg"
+
+
+@needs_cc
+def test_compiled_matches_sx_integration(cache):
+    f = oscillator_dae()
+    ext = codegen.compiled(f)
+    assert ext.class_name() == "External"
+    assert ext.name_in() == f.name_in() and ext.name_out() == f.name_out()
+    _, xs, zs = integrate(f)
+    integ, xe, ze = integrate(ext)
+    np.testing.assert_allclose(xe, xs, rtol=0, atol=1e-10)
+    np.testing.assert_allclose(ze, zs, rtol=0, atol=1e-10)
+    # derivatives come from the library, not finite differences or wrappers
+    for d in (ext.jacobian(), ext.forward(1), ext.reverse(1)):
+        assert d.class_name() == "External"
+    assert integ.get_function("jacF").class_name() == "External"
+    assert integ.get_function("daeF").class_name() == "External"
+    assert integ.stats()["n_call_jacF"] > 0
+
+
+@needs_cc
+def test_derivative_values(cache):
+    f = oscillator_dae()
+    ext = codegen.compiled(f)
+    args = [ca.DM([0.3]), ca.DM([0.7, -0.2]), ca.DM([0.1]), ca.DM([4.0, 0.3, 0.5]), ca.DM([0.1, 2.0])]
+    for fs, fe in ((f.jacobian(), ext.jacobian()), (f.forward(1), ext.forward(1)), (f.reverse(1), ext.reverse(1))):
+        n = fs.n_in()
+        full = args + [ca.DM(fs.sparsity_in(i), np.linspace(0.2, 1.0, fs.nnz_in(i))) for i in range(len(args), n)]
+        for a, b in zip(fs.call(full), fe.call(full)):
+            np.testing.assert_allclose(np.array(a), np.array(b), rtol=1e-12, atol=1e-14)
+
+
+@needs_cc
+def test_plain_function_without_dae_scheme(cache):
+    x = ca.SX.sym("x", 3)
+    f = ca.Function("g", [x], [ca.sin(x) * x[0], ca.dot(x, x)], ["x"], ["y", "n"])
+    ext = codegen.compiled(f)
+    assert ext.class_name() == "External"
+    xm = ca.MX.sym("x", 3)
+    J = ca.Function("J", [xm], [ca.jacobian(ext(xm)[0], xm)])
+    Jref = ca.Function("Jr", [xm], [ca.jacobian(f(xm)[0], xm)])
+    np.testing.assert_allclose(np.array(J([0.1, 0.2, 0.3])), np.array(Jref([0.1, 0.2, 0.3])), atol=1e-14)
+
+
+@needs_cc
+def test_second_call_hits_cache(cache):
+    ext1 = codegen.compiled(oscillator_dae())
+    assert codegen.stats()["compiles"] == 1
+    libs = sorted(cache.glob("dae-*.so"))
+    assert len(libs) == 1
+    mtime = os.stat(libs[0]).st_mtime_ns
+    ext2 = codegen.compiled(oscillator_dae())  # identical function, built anew
+    st = codegen.stats()
+    assert st["compiles"] == 1 and st["cache_hits"] == 1
+    assert os.stat(libs[0]).st_mtime_ns == mtime
+    assert sorted(cache.glob("dae-*.so")) == libs
+    assert not [p for p in cache.iterdir() if p.name.startswith(".build-")]
+    np.testing.assert_array_equal(integrate(ext1)[1], integrate(ext2)[1])
+
+
+@needs_cc
+def test_explicit_cache_dir_and_distinct_functions(cache, tmp_path):
+    other = tmp_path / "explicit"
+    e1 = codegen.compiled(oscillator_dae(), cache_dir=other)
+    x = ca.SX.sym("x")
+    f2 = ca.Function("dae", [x], [2 * x])  # same name, different content -> different library
+    e2 = codegen.compiled(f2, cache_dir=other)
+    assert codegen.stats()["compiles"] == 2
+    assert len(list(other.glob("dae-*.so"))) == 2
+    assert not cache.exists()
+    # both libraries export a symbol "dae": each external must use its own
+    assert float(e2(3.0)) == 6.0
+    np.testing.assert_allclose(integrate(e1)[1], integrate(oscillator_dae())[1], atol=1e-10)
+
+
+def test_fallback_without_compiler(cache, monkeypatch):
+    monkeypatch.setenv("VLVL_CC", "/nonexistent/cc")
+    assert not codegen.compiler_available()
+    f = oscillator_dae()
+    with pytest.warns(codegen.CodegenWarning, match="not found"):
+        out = codegen.compiled(f)
+    assert out is f
+    assert codegen.stats()["fallbacks"] == 1 and codegen.stats()["compiles"] == 0
+    assert not cache.exists()
+
+
+@needs_cc
+def test_fallback_when_compilation_fails(cache, monkeypatch):
+    monkeypatch.setenv("VLVL_CFLAGS", "--definitely-not-a-flag")
+    f = oscillator_dae()
+    with pytest.warns(codegen.CodegenWarning, match="compilation failed"):
+        out = codegen.compiled(f)
+    assert out is f
+    assert not list(cache.glob("*.so"))
+    assert not [p for p in cache.iterdir() if p.name.startswith(".build-")]
+
+
+@needs_cc
+def test_external_is_returned_unchanged(cache):
+    ext = codegen.compiled(oscillator_dae())
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        assert codegen.compiled(ext) is ext
+
+
+@needs_cc
+def test_mismatching_integrator_factories_are_dropped(cache, monkeypatch):
+    # emulate a CasADi whose IDAS requests other signatures under the name "jacF"
+    bad = (("daeF", codegen._DAE_IN, ["ode", "alg"]), ("jacF", codegen._DAE_IN, ["jac:ode:x"]))
+    monkeypatch.setattr(codegen, "_IDAS_FACTORIES", bad)
+    f = oscillator_dae()
+    ext = codegen.compiled(f)
+    assert ext.class_name() == "External"
+    assert codegen.stats()["compiles"] == 2  # rebuilt without the factory functions
+    integ, xe, _ = integrate(ext)
+    np.testing.assert_allclose(xe, integrate(f)[1], rtol=0, atol=1e-10)
+    assert integ.get_function("jacF").class_name() != "External"
+
+
+@needs_cc
+def test_concurrent_processes_share_one_library(cache):
+    import subprocess
+    import sys
+    root = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+    script = ("import sys; sys.path.insert(0, %r)\n"
+              "from tests.core.test_codegen import oscillator_dae\n"
+              "from vlvl.core import codegen\n"
+              "import warnings; warnings.simplefilter('error')\n"
+              "e = codegen.compiled(oscillator_dae())\n"
+              "assert e.class_name() == 'External'\n" % root)
+    env = dict(os.environ, VLVL_CACHE_DIR=str(cache))
+    procs = [subprocess.Popen([sys.executable, "-c", script], env=env, stderr=subprocess.PIPE, text=True)
+             for _ in range(3)]
+    for p in procs:
+        _, err = p.communicate(timeout=300)
+        assert p.returncode == 0, err
+    assert len(list(cache.glob("dae-*.so"))) == 1
+    assert not [p for p in cache.iterdir() if p.name.startswith(".build-")]

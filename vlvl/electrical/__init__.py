@@ -1,0 +1,1 @@
+"""Electrical domain (MSL Modelica.Electrical): analog circuits with connector ``Pin(v, i)``."""

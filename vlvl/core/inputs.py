@@ -1,16 +1,25 @@
 """Top-level input signals: constants, callables of t, and (t, values) tables.
 
-Real inputs enter the DAE as ``a + b*t`` on each integration interval
-(piecewise linear), Boolean and Integer inputs as piecewise constants. Table
-breakpoints and Boolean switching instants are time events: the integrator
-stops exactly there. Real callables are sampled on the detection grid and
-interpolated linearly; Boolean callables are bisected to locate each switch.
+On each integration chunk ``[ta, tb]`` a Real input enters the DAE as a
+polynomial of degree ``DEGREE`` in ``s = (2t - ta - tb) / (tb - ta)``; its
+coefficients are parameters of the IDAS call, so the input is smooth inside
+a chunk and IDAS is not restarted. Tables are linear between breakpoints, and
+every breakpoint is a time event (a chunk boundary), so they are represented
+exactly. Callables are interpolated at Chebyshev nodes; the simulator checks
+the interpolation error and shortens the chunk until it is below tolerance.
+Boolean and Integer inputs are piecewise constant; their switching instants
+(table times, or bisected for callables) are time events.
 """
 from __future__ import annotations
 
 import numpy as np
+from numpy.polynomial import chebyshev as _cheb
 
 from .errors import VlvlError
+
+DEGREE = 5
+_NODES = np.cos(np.pi * (np.arange(DEGREE + 1) + 0.5) / (DEGREE + 1))    # Chebyshev nodes on [-1, 1]
+_CHECK = np.cos(np.pi * np.arange(DEGREE + 2) / (DEGREE + 1))            # extrema, for the error check
 
 
 class InputError(VlvlError):
@@ -28,7 +37,7 @@ class _Signal:
         return []
 
     def coeffs(self, ta, tb):
-        """(a, b) for Real or (v, None) for discrete on interval [ta, tb]."""
+        """Polynomial coefficients in s on [ta, tb] (Real), or the value (discrete); and an error estimate."""
         raise NotImplementedError
 
 
@@ -38,7 +47,9 @@ class _Const(_Signal):
         self.value = float(value)
 
     def coeffs(self, ta, tb):
-        return self.value, 0.0
+        c = np.zeros(DEGREE + 1)
+        c[0] = self.value
+        return (c if self.vtype == "real" else self.value), 0.0
 
 
 class _Table(_Signal):
@@ -59,21 +70,37 @@ class _Table(_Signal):
     def breakpoints(self, t0, t1):
         return [float(x) for x in self.tt if t0 < x < t1]
 
-    def value(self, t):
-        if self.vtype == "real":
-            return float(np.interp(t, self.tt, self.vv))
-        k = np.searchsorted(self.tt, t, side="right") - 1
-        return float(self.vv[max(k, 0)])
+    def value(self, t, side="right"):
+        """Table value at t; at a repeated time (a step) the right or left limit."""
+        tt, vv = self.tt, self.vv
+        if self.vtype != "real":
+            k = np.searchsorted(tt, t, side="right") - 1
+            return float(vv[max(k, 0)])
+        if t <= tt[0]:
+            return float(vv[0])
+        if t >= tt[-1]:
+            return float(vv[-1]) if side == "right" or t > tt[-1] else \
+                float(vv[np.searchsorted(tt, t, side="left")])
+        if side == "right":
+            k = np.searchsorted(tt, t, side="right") - 1
+            if tt[k] == t:
+                return float(vv[k])
+        else:
+            k = np.searchsorted(tt, t, side="left")
+            if tt[k] == t:
+                return float(vv[k])
+            k -= 1
+        return float(vv[k] + (vv[k + 1] - vv[k]) * (t - tt[k]) / (tt[k + 1] - tt[k]))
 
     def coeffs(self, ta, tb):
-        if self.vtype != "real":
-            return self.value(0.5 * (ta + tb)), None
         tm = 0.5 * (ta + tb)
-        va, vb = self.value(ta), self.value(tb)
-        if tb - ta <= 0:
-            return va, 0.0
-        b = (vb - va) / (tb - ta)
-        return float(self.value(tm) - b * tm), float(b)
+        if self.vtype != "real":
+            return self.value(tm), 0.0
+        # linear between breakpoints; chunks never straddle a breakpoint
+        va, vb = self.value(ta, "right"), self.value(tb, "left")
+        c = np.zeros(DEGREE + 1)
+        c[0], c[1] = 0.5 * (va + vb), 0.5 * (vb - va)
+        return c, 0.0
 
 
 class _Callable(_Signal):
@@ -127,12 +154,15 @@ class _Callable(_Signal):
 
     def coeffs(self, ta, tb):
         if self.vtype != "real":
-            return self.value(0.5 * (ta + tb)), None
-        va, vb = self.value(ta), self.value(tb)
-        if tb - ta <= 0:
-            return va, 0.0
-        b = (vb - va) / (tb - ta)
-        return va - b * ta, b
+            return self.value(0.5 * (ta + tb)), 0.0
+        half, mid = 0.5 * (tb - ta), 0.5 * (ta + tb)
+        vals = np.array([self.value(mid + half * x) for x in _NODES])
+        c = _cheb.cheb2poly(_cheb.chebfit(_NODES, vals, DEGREE))
+        c = np.pad(c, (0, DEGREE + 1 - c.size))
+        chk = np.array([self.value(mid + half * x) for x in _CHECK])
+        err = float(np.max(np.abs(np.polynomial.polynomial.polyval(_CHECK, c) - chk)))
+        scale = max(1.0, float(np.max(np.abs(vals))))
+        return c, err / scale
 
 
 class InputSet:
@@ -205,11 +235,19 @@ class InputSet:
     def time_varying(self) -> bool:
         return any(not isinstance(s, _Const) for s in self.signals)
 
-    def vector(self, ta, tb) -> np.ndarray:
+    def vector(self, ta, tb, with_error: bool = False):
+        """Input parameter vector ``[ta, tb, coefficients..., discrete values]`` for chunk [ta, tb]."""
+        if tb <= ta:
+            tb = ta + 1e-6 * max(1.0, abs(ta))
         u = np.zeros(len(self.layout.uin))
-        for s, (_, vtype, ia, ib) in zip(self.signals, self.layout.inputs):
-            a, b = s.coeffs(ta, tb)
-            u[ia] = a
-            if ib is not None:
-                u[ib] = b
-        return u
+        err = 0.0
+        if len(u):
+            u[0], u[1] = ta, tb
+        for sig, (_, vtype, ia, ib) in zip(self.signals, self.layout.inputs):
+            c, e = sig.coeffs(ta, tb)
+            err = max(err, e)
+            if vtype == "real":
+                u[ia:ia + DEGREE + 1] = c
+            else:
+                u[ia] = c
+        return (u, err) if with_error else u

@@ -39,7 +39,7 @@ class SymbolLayout:
     inputs: list = field(default_factory=list)   # (name, vtype, index of a or v, index of b or None)
 
     @classmethod
-    def build(cls, flat, red, real_inputs, disc_inputs):
+    def build(cls, flat, red, real_inputs, disc_inputs, input_window=None):
         w = [u.sym for u in red.unknowns]
         p = [fp.sym for fp in flat.parameters]
         dvars = [v for v in flat.variables if v.kind == "discrete"]
@@ -48,9 +48,13 @@ class SymbolLayout:
         r = [rel.sym for rel in flat.relations]
         c = [ca.SX.sym(f"when[{k + 1}].pre") for k in range(len(flat.whens))]
         uin, inputs = [], []
-        for v, a, b in real_inputs:
-            inputs.append((v.name, "real", len(uin), len(uin) + 1))
-            uin += [a, b]
+        if real_inputs or disc_inputs:
+            if input_window is None:
+                input_window = (ca.SX.sym("inputs#ta"), ca.SX.sym("inputs#tb"))
+            uin += list(input_window)
+        for v, coeffs in real_inputs:
+            inputs.append((v.name, "real", len(uin), None))
+            uin += list(coeffs)
         for v, s in disc_inputs:
             inputs.append((v.name, v.vtype, len(uin), None))
             uin.append(s)
@@ -79,6 +83,10 @@ class SymbolLayout:
     @property
     def nd(self):
         return len(self.dv) + len(self.r) + len(self.c)
+
+
+def _zero_inputs(model):
+    return {n: 0.0 for n, *_ in model.layout.inputs}
 
 
 def _vcat(xs):
@@ -112,10 +120,25 @@ class Model:
         self._warnings = list(getattr(flat, "warnings", []))
         self._integrators = {}
         self._zsolvers = {}
+        self.build_counts = {"integrators": 0, "dae_functions": 0, "zsolvers": 0}
         self._codegen = codegen
         self._component_classes = dict(flat.components)
         self._build_functions(input_expr, all_names, discrete_order)
+        self.default_dummies = self._default_selection()
         return self
+
+    def _default_selection(self):
+        """State selection at the default start point (informational; runs re-select as needed)."""
+        if not self.reduced.index_reduced:
+            return frozenset()
+        try:
+            from .simulator import Simulation
+            sim = Simulation(self, t_start=0.0, t_end=1.0, dt_out=None, inputs=_zero_inputs(self), params=None,
+                             start=None, rtol=1e-8, atol=1e-10, progress=False, max_events=1, event_rows=False,
+                             detect_dt=None, chunk=16)
+            return sim.initialize()[3]
+        except Exception:  # noqa: BLE001 - an inconsistent default start is reported at simulate time
+            return frozenset()
 
     # ------------------------------------------------------------------ build
     def _build_functions(self, input_expr, all_names, discrete_order):
@@ -146,6 +169,9 @@ class Model:
         wdot = _vcat([red.unknowns[k].sym if k >= 0 else ca.SX(0.0) for k in red.var_deriv])
         gdot = ca.jtimes(g, W, wdot) + ca.jacobian(g, t) if g.numel() else ca.SX(0, 1)
         self.f_ind_dot = ca.Function("indicator_rates", args, [gdot], names, ["gdot"])
+        used = ca.vertcat(res, cont([d.expr for d in flat.discrete_equations]))
+        self.relation_in_equations = np.array([bool(ca.depends_on(used, rel.sym)) for rel in flat.relations],
+                                              dtype=bool)
         self.relation_strict = np.array([rel.strict for rel in flat.relations], dtype=bool)
         self.relation_info = [(rel.component, rel.description) for rel in flat.relations]
         self.relation_time_only = np.array([
@@ -258,6 +284,7 @@ class Model:
         dae = self._dae_function(dummies)
         opts = dict(opts_key)
         integ = ca.integrator(f"idas_{n_out}", "idas", dae, 0.0, [float(k + 1) for k in range(n_out)], opts)
+        self.build_counts["integrators"] += 1
         self._integrators[key] = integ
         return integ
 
@@ -269,11 +296,13 @@ class Model:
         states, algs = self._partition(dummies)
         x = _vcat([L.w[j] for j in states])
         z = _vcat([L.w[j] for j in algs])
+        if not states:
+            x = ca.SX.sym("no_state")   # IDAS needs one differential state; this one stays 0
         tau, dt, c = ca.SX.sym("tau"), ca.SX.sym("dt"), ca.SX.sym("c")
-        pd = ca.vertcat(L.P, L.D)
-        uu = ca.vertcat(dt, c, L.U)
+        pd = ca.vertcat(L.P, L.D, L.U)
+        uu = ca.vertcat(dt, c)
         tt = c + dt * tau
-        xdot = _vcat([L.w[red.var_deriv[j]] for j in states])
+        xdot = _vcat([L.w[red.var_deriv[j]] for j in states]) if states else ca.SX(0.0)
         res = ca.substitute(self._res_expr, L.t, tt)
         xdot = ca.substitute(xdot, L.t, tt)
         dae = ca.Function("dae", [tau, x, z, pd, uu], [dt * xdot, res, ca.SX(0, 1), ca.SX(0, 1)],
@@ -281,6 +310,7 @@ class Model:
         if self._codegen:
             from .codegen import compiled
             dae = compiled(dae)
+        self.build_counts["dae_functions"] += 1
         self._integrators[key] = dae
         return dae
 
@@ -298,6 +328,7 @@ class Model:
         else:
             fn = ca.rootfinder("zsolve", "newton", {"x": z, "p": prm, "g": self._res_expr},
                                {"abstol": 1e-12, "max_iter": 50, "error_on_fail": True})
+        self.build_counts["zsolvers"] += 1
         self._zsolvers[dummies] = fn
         return fn
 
@@ -321,7 +352,7 @@ class Model:
         ``kind`` is one of state, algebraic, discrete, input, output, alias.
         """
         red = self.reduced
-        states = set(red.states())
+        states = set(red.states(self.default_dummies))
         out = []
         outputs = set(self.flat.outputs)
         wkind = {}
@@ -345,7 +376,8 @@ class Model:
         return out
 
     def states(self) -> list[str]:
-        return [self.reduced.unknowns[j].name for j in self.reduced.states()]
+        """Differential states (for index-reduced models: with the state selection at the default start)."""
+        return [self.reduced.unknowns[j].name for j in self.reduced.states(self.default_dummies)]
 
     def events(self) -> list[str]:
         """Event sources: relations (zero crossings) and when clauses."""

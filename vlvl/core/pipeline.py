@@ -69,25 +69,32 @@ def compile(component, *, name: str | None = None, codegen: bool = False) -> Mod
 
     # ---- inputs become a + b*t (real) or a discrete value (boolean/integer)
     tstage = _time.perf_counter()
+    from .inputs import DEGREE
     real_inputs, disc_inputs = [], []
     src, dst = [], []
     input_expr = {}
+    ta, tb = ca.SX.sym("inputs#ta"), ca.SX.sym("inputs#tb")
+    s_norm = (2 * t - ta - tb) / (tb - ta)
     for v in flat.inputs:
         if v.vtype == "real":
-            a, b = ca.SX.sym(f"{v.name}#a"), ca.SX.sym(f"{v.name}#b")
-            real_inputs.append((v, a, b))
-            input_expr[v.name] = a + b * t
+            coeffs = [ca.SX.sym(f"{v.name}#c{j}") for j in range(DEGREE + 1)]
+            expr = coeffs[-1]
+            for cj in reversed(coeffs[:-1]):
+                expr = cj + s_norm * expr
+            real_inputs.append((v, coeffs))
+            input_expr[v.name] = expr
             src.append(v.sym)
-            dst.append(a + b * t)
+            dst.append(expr)
             if v.name in flat.der:
                 src.append(flat.der.pop(v.name))
-                dst.append(b)
+                dst.append(ca.jacobian(expr, t))
         else:
-            s = ca.SX.sym(f"{v.name}#v")
-            disc_inputs.append((v, s))
-            input_expr[v.name] = s
+            sym = ca.SX.sym(f"{v.name}#v")
+            disc_inputs.append((v, sym))
+            input_expr[v.name] = sym
             src.append(v.sym)
-            dst.append(s)
+            dst.append(sym)
+    input_window = (ta, tb) if real_inputs else None
     flat.relations = []
     apply_substitution(flat, ca.vertcat(*src), ca.vertcat(*dst)) if src else None
     flat.variables = [v for v in flat.variables if v.kind != "input"]
@@ -123,7 +130,7 @@ def compile(component, *, name: str | None = None, codegen: bool = False) -> Mod
 
     # ---- symbol layout and functions
     tstage = _time.perf_counter()
-    layout = SymbolLayout.build(flat, red, real_inputs, disc_inputs)
+    layout = SymbolLayout.build(flat, red, real_inputs, disc_inputs, input_window)
     model = Model._create(
         name=name or flat.name, component=component, flat=flat, reduced=red, layout=layout,
         aliases=aliases, input_expr=input_expr, all_names=all_names, var_info=var_info,

@@ -88,14 +88,18 @@ class Simulation:
         self.chunk = max(1, min(int(chunk), _LEVELS[-1]))
         self.event_tol = 1e-10
         self.opts_key = (("abstol", self.atol), ("reltol", self.rtol), ("max_num_steps", 20000),
-                         ("calc_ic", True), ("disable_internal_warnings", True), ("show_eval_warnings", False))
+                         ("calc_ic", True), ("disable_internal_warnings", True),
+                         ("show_eval_warnings", False))
+        # fallback: algebraic unknowns out of the error test (restarts where they change fast from ~0)
+        self.opts_robust = self.opts_key + (("suppress_algebraic", True),)
         self.cur_chunk = min(16, self.chunk)
+        self.input_tol = max(1e-3 * self.rtol, 1e-13)
         # outputs
         self.rows_t, self.rows_w, self.rows_d, self.rows_u = [], [], [], []
         self.events = []
         self.stats = {"steps": 0, "residual_evaluations": 0, "jacobian_evaluations": 0, "integrator_calls": 0,
                       "events": 0, "state_events": 0, "time_events": 0, "event_iterations": 0,
-                      "state_reselections": 0}
+                      "state_reselections": 0, "robust_calls": 0}
         L = model.layout
         self.nv, self.nr, self.nc = len(L.dv), len(L.r), len(L.c)
         self.strict = model.relation_strict
@@ -204,6 +208,7 @@ class Simulation:
         m = self.m
         w, d, u, dummies = self.initialize()
         self.dummies = dummies
+        self.u_chunk = u
         self._record(self.t0, w, d, u)
         t = self.t0
         grid = self._grid()
@@ -211,7 +216,7 @@ class Simulation:
         dgrid = dgrid[np.concatenate([[True], np.diff(dgrid) > 1e-12 * max(1.0, abs(self.t1))])]
         tevents = self.inputs.breakpoints(self.t0, self.t1)
         out_set = set(np.round(grid, 12).tolist())
-        recent = []
+        self._event_history = {}
         try:
             while t < self.t1 - 1e-14 * max(1.0, abs(self.t1)):
                 nxt_te = next((te for te in tevents if te > t + 1e-14 * max(1.0, abs(t))), self.t1)
@@ -219,6 +224,12 @@ class Simulation:
                 pts = np.append(rem, nxt_te) if len(rem) < self.cur_chunk else rem[:self.cur_chunk]
                 n = max(k for k in _LEVELS if k <= len(pts))
                 pts = pts[:n]
+                while True:   # inputs are polynomials on the chunk: shorten it until they fit
+                    u, err = self.inputs.vector(t, float(pts[-1]), with_error=True)
+                    if err <= self.input_tol or len(pts) == 1:
+                        break
+                    pts = pts[:max(k for k in _LEVELS if k < len(pts))]
+                self.u_chunk = u
                 n_try = len(pts)
                 W, ok_upto = self._integrate(t, w, d, pts)
                 pts = pts[:ok_upto]
@@ -230,7 +241,7 @@ class Simulation:
                 if hit is None:
                     for k, tk in enumerate(pts):
                         if self._is_output(tk, out_set):
-                            self._record(tk, W[:, k], d, self.inputs.vector(tk, tk))
+                            self._record(tk, W[:, k], d, u)
                     t, w = float(pts[-1]), W[:, -1].copy()
                     if abs(t - nxt_te) <= 1e-13 * max(1.0, abs(t)) and t < self.t1:
                         u = self.inputs.vector(t, min(t + self.detect_dt, self.t1))
@@ -240,18 +251,13 @@ class Simulation:
                     k, te, we, crossed = hit
                     for j in range(k):
                         if self._is_output(pts[j], out_set):
-                            self._record(pts[j], W[:, j], d, self.inputs.vector(pts[j], pts[j]))
-                    u = self.inputs.vector(te, min(te + self.detect_dt, self.t1))
+                            self._record(pts[j], W[:, j], d, u)
                     desc = "; ".join(f"{m.relation_info[i][0] or '(root)'}: {m.relation_info[i][1]}"
                                      f" becomes {'true' if v else 'false'}" for i, v in crossed.items())
                     w, d = self._event(te, we, d, u, crossed, desc)
                     self.stats["state_events"] += 1
                     t = te
-                    recent.append(te)
-                    if len(recent) > 100:
-                        recent.pop(0)
-                        if recent[-1] - recent[0] < 1e-9 * max(1.0, abs(te)) + 1e-6 * self.dt_out:
-                            self._zeno(te, w, d, u)
+                    self._check_zeno(te, tuple(sorted(crossed.items())), w, d, u)
                 if k_bad is not None or hit is not None:
                     self._maybe_reselect(t, w, d)
                 # chunk length adapts: short after events or trouble, doubling while all is quiet
@@ -273,36 +279,51 @@ class Simulation:
     def _is_output(self, tk, out_set):
         return round(float(tk), 12) in out_set
 
-    def _zeno(self, te, w, d, u):
-        res = self._result(partial=True)
-        self.progress.close()
-        raise ZenoError(f"simulation of {self.m.name} stopped at t = {te:.9g} s: chattering (Zeno) behaviour, "
-                        f"more than 100 events in a vanishing time window; last event: {self.events[-1][1]}",
-                        time=te, component=self.events[-1][1].split(":")[0], result=res)
+    def _check_zeno(self, te, source, w, d, u):
+        """Raise ZenoError when events of one source accumulate geometrically (chattering)."""
+        hist = self._event_history.setdefault(source, [])
+        hist.append(te)
+        if len(hist) > 14:
+            hist.pop(0)
+        if len(hist) < 14:
+            return
+        dts = np.diff(hist)
+        if np.any(dts <= 0):
+            ratios = np.ones(1)
+        else:
+            ratios = dts[1:] / dts[:-1]
+        small = dts[-1] < 1e-4 * (self.t1 - self.t0)
+        if (np.all(ratios < 0.98) and small) or np.all(dts < 1e-12 * max(1.0, abs(te))):
+            r = float(np.exp(np.mean(np.log(np.maximum(ratios, 1e-300)))))
+            t_acc = te + dts[-1] * r / (1 - r) if r < 1 else te
+            res = self._result(partial=True)
+            self.progress.close()
+            what = self.events[-1][1] if self.events else "events"
+            raise ZenoError(
+                f"simulation of {self.m.name} stopped at t = {te:.9g} s: chattering (Zeno) behaviour, events "
+                f"accumulate towards t = {t_acc:.6g} s (interval ratio {r:.3f}); last event: {what}",
+                time=te, component=what.split(":")[0], result=res)
 
     # ------------------------------------------------------------------ integration
-    def _call(self, t, w, d, pts):
+    def _call(self, t, w, d, pts, robust=False):
         m = self.m
         n = len(pts)
         states, algs = m._partition(self.dummies)
-        integ = m.integrator(self.dummies, n, self.opts_key)
+        integ = m.integrator(self.dummies, n, self.opts_robust if robust else self.opts_key)
         tk = np.concatenate([[t], pts])
         dt = np.diff(tk)
         c = tk[:-1] - dt * np.arange(n)
-        U = np.zeros((2 + len(m.layout.uin), n))
-        U[0], U[1] = dt, c
-        if m.layout.uin:
-            for k in range(n):
-                U[2:, k] = self.inputs.vector(tk[k], tk[k + 1])
-        pd = np.concatenate([self.p, d])
-        out = integ(x0=w[states], z0=w[algs], p=pd, u=U)
+        U = np.vstack([dt, c])
+        pd = np.concatenate([self.p, d, self.u_chunk])
+        out = integ(x0=w[states] if states else np.zeros(1), z0=w[algs], p=pd, u=U)
         st = integ.stats()
         self.stats["steps"] += int(st.get("nsteps", 0))
         self.stats["residual_evaluations"] += int(st.get("nfevals", 0))
         self.stats["jacobian_evaluations"] += int(st.get("nlinsetups", 0))
         self.stats["integrator_calls"] += 1
         W = np.zeros((len(w), n))
-        W[states, :] = np.asarray(out["xf"]).reshape(len(states), n)
+        if states:
+            W[states, :] = np.asarray(out["xf"]).reshape(len(states), n)
         W[algs, :] = np.asarray(out["zf"]).reshape(len(algs), n)
         return W
 
@@ -313,6 +334,12 @@ class Simulation:
             try:
                 return self._call(t, w, d, pts[:n]), n
             except RuntimeError as exc:
+                try:
+                    W = self._call(t, w, d, pts[:n], robust=True)
+                    self.stats["robust_calls"] += 1
+                    return W, n
+                except RuntimeError:
+                    pass
                 if n > 1:
                     # an event or a degenerate state selection inside may have broken the stretch
                     n = max(k for k in _LEVELS if k < n)
@@ -321,7 +348,7 @@ class Simulation:
                 detail = re.findall(r'(IDA_\w+|"[A-Z_]+")', msg)
                 self._fail(f"IDAS could not integrate beyond this point "
                            f"({', '.join(detail[:2]) or msg.strip().splitlines()[-1]})",
-                           t, w, d, self.inputs.vector(t, t), exc)
+                           t, w, d, self.u_chunk, exc)
 
     def _first_bad_selection(self, pts, W, d, threshold=0.2):
         """First grid index where the dummy-derivative choice has become ill-conditioned."""
@@ -329,7 +356,7 @@ class Simulation:
         if not red.index_reduced:
             return None
         for k in range(len(pts)):
-            u = self.inputs.vector(pts[k], pts[k])
+            u = self.u_chunk
             q = selection_quality(red, self.dummies, self._jac_fn(W[:, k], d, u, pts[k]))
             if q < threshold:
                 return k
@@ -375,8 +402,7 @@ class Simulation:
         tk = np.concatenate([[t], pts])
         Wk = np.concatenate([w[:, None], W], axis=1)
         n = len(tk)
-        U = np.stack([self.inputs.vector(tk[k], tk[min(k + 1, n - 1)]) if m.layout.uin else np.zeros(0)
-                      for k in range(n)], axis=1) if m.layout.uin else np.zeros((0, n))
+        U = self.u_chunk
         fm = m.f_ind.map(n)
         G = np.asarray(fm(Wk, self.p, d, U, tk)).reshape(self.nr, n)
         GD = np.asarray(m.f_ind_dot.map(n)(Wk, self.p, d, U, tk)).reshape(self.nr, n)
@@ -399,22 +425,23 @@ class Simulation:
             W = self._call(a, wa, d, pts)
             tk = np.concatenate([[a], pts])
             Wk = np.concatenate([wa[:, None], W], axis=1)
-            U = np.stack([self.inputs.vector(tk[k], tk[min(k + 1, nsub)]) for k in range(nsub + 1)], axis=1) \
-                if m.layout.uin else np.zeros((0, nsub + 1))
+            U = self.u_chunk
             G = np.asarray(m.f_ind.map(nsub + 1)(Wk, self.p, d, U, tk)).reshape(self.nr, nsub + 1)
+            GD = np.asarray(m.f_ind_dot.map(nsub + 1)(Wk, self.p, d, U, tk)).reshape(self.nr, nsub + 1)
             hit = None
             for k in range(nsub):
-                s1 = self._signs(G[:, k + 1]).astype(float)
-                ch = np.flatnonzero((s1 != r) & (np.abs(G[:, k + 1]) > 1e-12))
-                if ch.size:
-                    hit = (k, ch, s1)
+                idx, sure = self._crossings(G[:, k], G[:, k + 1], r, GD[:, k], GD[:, k + 1], tk[k + 1] - tk[k])
+                if idx.size:
+                    hit = (k, idx, sure)
                     break
             if hit is None:
                 return found
-            k, ch, s1 = hit
+            k, ch, sure = hit
             a, b = tk[k], tk[k + 1]
             wa = Wk[:, k]
-            found = (b, Wk[:, k + 1].copy(), {int(i): float(s1[i]) for i in ch})
+            if sure:
+                s1 = self._signs(G[:, k + 1]).astype(float)
+                found = (b, Wk[:, k + 1].copy(), {int(i): float(s1[i]) for i in ch})
             if b - a <= self.event_tol * max(1.0, abs(b)):
                 break
         return found
@@ -423,6 +450,7 @@ class Simulation:
         """Event iteration at time t; returns the right-limit (w, d)."""
         m = self.m
         self.stats["events"] += 1
+        d_in = d.copy()
         if self.stats["events"] > self.max_events:
             self._fail(f"more than max_events={self.max_events} events", t, w, d, u)
         dv = d[:self.nv].copy()
@@ -453,7 +481,10 @@ class Simulation:
         d = self._d(dv, r, c)
         w = self._consistent(t, w, d, u)
         text = desc + (f"; when fired in {', '.join(sorted(set(fired_any)))}" if fired_any else "")
-        self.events.append((float(t), text))
+        meaningful = bool(fired_any) or not np.array_equal(dv, d_in[:self.nv]) or \
+            any(m.relation_in_equations[i] for i in crossed) or not crossed
+        if meaningful:
+            self.events.append((float(t), text))
         self._record(t, w, d, u)
         return w, d
 
@@ -478,8 +509,7 @@ class Simulation:
         red = self.m.reduced
         if not red.index_reduced:
             return
-        u = self.inputs.vector(t, t)
-        jac = self._jac_fn(w, d, u, t)
+        jac = self._jac_fn(w, d, self.u_chunk, t)
         q = selection_quality(red, self.dummies, jac)
         if q < 0.5:
             new = select_dummies(red, jac)

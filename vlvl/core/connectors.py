@@ -161,7 +161,11 @@ class Bus(Connector):
             entries[item] = BusSignal(self.owner, f"{self.name}.{item}", bus=self)
         entry = entries[item]
         if isinstance(entry, BusSignal) and self.owner is not None and self.owner._syms is not None:
-            return self.owner._syms.get(entry.name, entry)
+            val = self.owner._syms.get(entry.name)
+            if val is None:
+                raise ConnectError(f"bus signal '{entry.path}' is read but nothing connected to the bus "
+                                   f"provides it")
+            return val
         return entry
 
     def sub(self, item: str) -> "Bus":

@@ -115,6 +115,7 @@ def _merge_buses(comps):
                     if uf.find(id(s)) != uf.find(id(subs[0])):
                         uf.union(id(subs[0]), id(s))
                         changed = True
+    _merge_buses.buses = buses
     return uf
 
 
@@ -141,6 +142,11 @@ def _connection_sets(comps):
                 elems.append(el)
             for el in elems[1:]:
                 uf.union(elems[0], el)
+    members = {}
+    for bid in bus_uf.parent:
+        members.setdefault(bus_uf.find(bid), []).append(bid)
+    _connection_sets.bus_members = members
+    _connection_sets.bus_objs = _merge_buses.buses
     return uf.groups(), objs
 
 
@@ -270,6 +276,7 @@ def flatten(root: Component) -> FlatDAE:
     flat = FlatDAE(name=type(root).__name__, t=ca.SX.sym("time"))
     flat.components = {c.path: type(c).__name__ for c in comps}
     flat.warnings = []
+    flat.extra_names = {}
     groups, objs = _connection_sets(comps)
 
     varmap: dict[str, FlatVar] = {}
@@ -358,6 +365,13 @@ def flatten(root: Component) -> FlatDAE:
             bus_values[el] = value
             for e in objs[el]:
                 syms[id(e.owner)][e.name] = value
+            # every bus of the group sees the signal (expandable connector semantics)
+            for bid in _connection_sets.bus_members.get(el[1], []):
+                b = _connection_sets.bus_objs[bid]
+                syms[id(b.owner)].setdefault(f"{b.name}.{el[2]}", value)
+                alias = f"{b.owner.path}.{b.name}.{el[2]}" if b.owner.path else f"{b.name}.{el[2]}"
+                if alias != name:
+                    flat.extra_names[alias] = name
 
     # bindings
     def resolve_binding(comp, key, val, depth=0):
@@ -484,6 +498,9 @@ def _causal_set(members, buses, bus_values, flat, syms):
         raise ConnectError(f"connection set ({names}) has {len(sources)} sources: "
                            f"{', '.join(s.path + ' (' + s.type_name() + ')' for s in sources)}; "
                            f"exactly one output may drive a signal")
+    if not sources:
+        # an own output driven by the component's equations and put on a bus or fanned out inside
+        sources = [c for c, inside in members if not inside and c.causality == "output"][:1]
     if not sources:
         sinks = [c.path for c, inside in members if c.causality == "input"]
         raise ConnectError(f"input {', '.join(sinks) or names} is connected to no output "

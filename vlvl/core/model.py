@@ -257,6 +257,11 @@ class Model:
                 add(n, self._aliases.substitutions[n])
             elif n in L.dv_names:
                 add(n, L.dv[L.dv_names.index(n)])
+        for alias, target in getattr(self.flat, "extra_names", {}).items():
+            if target in idx_w:
+                add(alias, L.w[idx_w[target]])
+            elif target in self._aliases.substitutions:
+                add(alias, self._aliases.substitutions[target])
         for k, u in enumerate(red.unknowns):
             add(u.name, u.sym)
         for n, e in self._aliases.substitutions.items():

@@ -16,6 +16,7 @@ from .errors import ModelDefinitionError, StructuralError
 from .flatten import flatten
 from .index_reduction import reduce_index
 from .relations import RelationExtractor
+from .structure import check_balance, incidence
 from .model import Model, SymbolLayout
 
 
@@ -43,6 +44,17 @@ def _topo_discrete(deqs):
     return [deqs[k] for k in order]
 
 
+def _check_flat_balance(flat):
+    """Balance check on the user's equations, before any elimination (clearest messages)."""
+    cont = [v for v in flat.variables if v.kind == "continuous"]
+    index = {v.name: k for k, v in enumerate(cont)}
+    for name, d in flat.der.items():
+        if name in index:
+            index[d.name()] = index[name]
+    inc = incidence([e.res for e in flat.equations], index)
+    check_balance([e.label() for e in flat.equations], [f"{v.name} ({v.component or 'root'})" for v in cont], inc)
+
+
 def compile(component, *, name: str | None = None, codegen: bool = False) -> Model:  # noqa: A001
     """Compile a component tree into an immutable, reusable :class:`Model`.
 
@@ -67,7 +79,9 @@ def compile(component, *, name: str | None = None, codegen: bool = False) -> Mod
     all_names = [v.name for v in flat.variables]
     var_info = {v.name: v for v in flat.variables}
 
-    # ---- inputs become a + b*t (real) or a discrete value (boolean/integer)
+    _check_flat_balance(flat)
+
+    # ---- inputs become polynomials on each chunk (real) or discrete values
     tstage = _time.perf_counter()
     from .inputs import DEGREE
     real_inputs, disc_inputs = [], []

@@ -90,8 +90,13 @@ class Simulation:
         self.opts_key = (("abstol", self.atol), ("reltol", self.rtol), ("max_num_steps", 20000),
                          ("calc_ic", True), ("disable_internal_warnings", True),
                          ("show_eval_warnings", False))
-        # fallback: algebraic unknowns out of the error test (restarts where they change fast from ~0)
-        self.opts_robust = self.opts_key + (("suppress_algebraic", True),)
+        # fallbacks, tried in order when a call fails: (1) skip IDACalcIC (every restart is already
+        # consistent; CalcIC's line search can fail spuriously on states near zero), (2) keep algebraic
+        # unknowns out of the error test (restarts where they change fast from ~0)
+        self.opts_fallbacks = (
+            tuple((k, False if k == "calc_ic" else v) for k, v in self.opts_key),
+            self.opts_key + (("suppress_algebraic", True),),
+        )
         self.cur_chunk = min(16, self.chunk)
         self.input_tol = max(1e-3 * self.rtol, 1e-13)
         # outputs
@@ -305,11 +310,11 @@ class Simulation:
                 time=te, component=what.split(":")[0], result=res)
 
     # ------------------------------------------------------------------ integration
-    def _call(self, t, w, d, pts, robust=False):
+    def _call(self, t, w, d, pts, opts=None):
         m = self.m
         n = len(pts)
         states, algs = m._partition(self.dummies)
-        integ = m.integrator(self.dummies, n, self.opts_robust if robust else self.opts_key)
+        integ = m.integrator(self.dummies, n, self.opts_key if opts is None else opts)
         tk = np.concatenate([[t], pts])
         dt = np.diff(tk)
         c = tk[:-1] - dt * np.arange(n)
@@ -334,12 +339,13 @@ class Simulation:
             try:
                 return self._call(t, w, d, pts[:n]), n
             except RuntimeError as exc:
-                try:
-                    W = self._call(t, w, d, pts[:n], robust=True)
-                    self.stats["robust_calls"] += 1
-                    return W, n
-                except RuntimeError:
-                    pass
+                for opts in self.opts_fallbacks:
+                    try:
+                        W = self._call(t, w, d, pts[:n], opts)
+                        self.stats["robust_calls"] += 1
+                        return W, n
+                    except RuntimeError:
+                        pass
                 if n > 1:
                     # an event or a degenerate state selection inside may have broken the stretch
                     n = max(k for k in _LEVELS if k < n)

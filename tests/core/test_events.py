@@ -139,13 +139,23 @@ class GrazeCeiling(vl.Component):
         self.when(self.h > self.top, self.reinit(self.v, -0.5 * self.pre(self.v)))
 
 
-def test_grazing_ceiling_trajectory_unchanged():
+def test_grazing_ceiling():
     model = vl.compile(GrazeCeiling())
-    for top in (1.001, 1.0 - 1e-6):
-        res = model.simulate(t_end=0.9, dt_out=0.01, params={"top": top})
-        ballistic = np.sqrt(2 * 9.81) * res.t - 0.5 * 9.81 * res.t ** 2
-        # touching the ceiling at the apex (v = 0) changes nothing measurable
-        assert np.max(np.abs(res["h"] - ballistic)) < 1e-5
+    v0, g = np.sqrt(2 * 9.81), 9.81
+    # missing the ceiling by 1 mm: no event, ballistic flight
+    res = model.simulate(t_end=0.9, dt_out=0.01, params={"top": 1.001})
+    assert not res.events
+    assert np.max(np.abs(res["h"] - (v0 * res.t - 0.5 * g * res.t ** 2))) < 1e-8
+    # reaching 1 um above the ceiling for 0.9 ms (far less than the 9 ms detection grid): the bounce
+    # is found, at the crossing time, with the restitution applied
+    res = model.simulate(t_end=0.9, dt_out=0.01, params={"top": 1.0 - 1e-6})
+    assert len(res.events) >= 1
+    te = res.events[0][0]
+    t_cross = (v0 - np.sqrt(v0 ** 2 - 2 * g * (1.0 - 1e-6))) / g
+    assert te == pytest.approx(t_cross, abs=1e-7)
+    k = int(np.flatnonzero(res.t == te)[0])
+    assert res["v"][k + 1] == pytest.approx(-0.5 * res["v"][k], rel=1e-9)
+    assert res["v"][k] == pytest.approx(np.sqrt(2 * g * 1e-6), rel=1e-3)
 
 
 class LatchModel(vl.Component):

@@ -293,22 +293,57 @@ class Model:
         self._integrators[key] = integ
         return integ
 
+    def partition_info(self, dummies) -> dict:
+        """States, implicit and explicitly solved algebraic unknowns for one state selection (cached).
+
+        Keys: ``states``, ``algs`` (all algebraic), ``zrem`` (left to IDAS), ``elim`` (solved
+        explicitly), ``res`` and ``xdot`` (expressions of x, zrem, p, d, u, t) and ``reconstruct``
+        (Function giving the eliminated unknowns).
+        """
+        key = ("partition", dummies)
+        if key in self._integrators:
+            return self._integrators[key]
+        from .causalize import causalize
+        L, red = self.layout, self.reduced
+        states, algs = self._partition(dummies)
+        z = [L.w[j] for j in algs]
+        res = [self._res_expr[i] for i in range(self._res_expr.numel())]
+        cz = causalize(res, z, set(L.p_names))
+        src = _vcat([z[k] for k, _ in cz.explicit])
+        dst = _vcat([e for _, e in cz.explicit])
+        rem_res = _vcat([res[i] for i in cz.remaining_eq])
+        xdot = _vcat([L.w[red.var_deriv[j]] for j in states])
+        if src.numel():
+            rem_res = ca.substitute(rem_res, src, dst)
+            xdot = ca.substitute(xdot, src, dst)
+        x = _vcat([L.w[j] for j in states])
+        zrem = [algs[k] for k in cz.remaining_z]
+        elim = [algs[k] for k, _ in cz.explicit]
+        zr = _vcat([L.w[j] for j in zrem])
+        reconstruct = ca.Function("reconstruct", [x, zr, L.P, L.D, L.U, L.t], [dst],
+                                  ["x", "z", "p", "d", "u", "t"], ["w_elim"])
+        info = {"states": states, "algs": algs, "zrem": zrem, "elim": elim, "res": rem_res,
+                "xdot": xdot, "reconstruct": reconstruct}
+        self._integrators[key] = info
+        return info
+
     def _dae_function(self, dummies):
         key = ("dae", dummies)
         if key in self._integrators:
             return self._integrators[key]
-        L, red = self.layout, self.reduced
-        states, algs = self._partition(dummies)
+        L = self.layout
+        info = self.partition_info(dummies)
+        states = info["states"]
         x = _vcat([L.w[j] for j in states])
-        z = _vcat([L.w[j] for j in algs])
+        z = _vcat([L.w[j] for j in info["zrem"]])
         if not states:
             x = ca.SX.sym("no_state")   # IDAS needs one differential state; this one stays 0
         tau, dt, c = ca.SX.sym("tau"), ca.SX.sym("dt"), ca.SX.sym("c")
         pd = ca.vertcat(L.P, L.D, L.U)
         uu = ca.vertcat(dt, c)
         tt = c + dt * tau
-        xdot = _vcat([L.w[red.var_deriv[j]] for j in states]) if states else ca.SX(0.0)
-        res = ca.substitute(self._res_expr, L.t, tt)
+        xdot = info["xdot"] if states else ca.SX(0.0)
+        res = ca.substitute(info["res"], L.t, tt)
         xdot = ca.substitute(xdot, L.t, tt)
         dae = ca.Function("dae", [tau, x, z, pd, uu], [dt * xdot, res, ca.SX(0, 1), ca.SX(0, 1)],
                           ["t", "x", "z", "p", "u"], ["ode", "alg", "quad", "zero"])

@@ -217,8 +217,13 @@ class Simulation:
         self._record(self.t0, w, d, u)
         t = self.t0
         grid = self._grid()
-        dgrid = np.union1d(grid, np.arange(self.t0, self.t1, self.detect_dt))
-        dgrid = dgrid[np.concatenate([[True], np.diff(dgrid) > 1e-12 * max(1.0, abs(self.t1))])]
+        # detection points subdivide every output interval uniformly: equal intervals do not restart IDAS
+        n_sub = max(1, int(np.ceil(self.dt_out / self.detect_dt - 1e-9)))
+        if n_sub > 1:
+            frac = np.arange(n_sub) / n_sub
+            dgrid = np.concatenate([(grid[:-1, None] + np.diff(grid)[:, None] * frac[None, :]).ravel(), grid[-1:]])
+        else:
+            dgrid = grid
         tevents = self.inputs.breakpoints(self.t0, self.t1)
         out_set = set(np.round(grid, 12).tolist())
         self._event_history = {}
@@ -313,23 +318,30 @@ class Simulation:
     def _call(self, t, w, d, pts, opts=None):
         m = self.m
         n = len(pts)
-        states, algs = m._partition(self.dummies)
+        info = m.partition_info(self.dummies)
+        states, zrem, elim = info["states"], info["zrem"], info["elim"]
         integ = m.integrator(self.dummies, n, self.opts_key if opts is None else opts)
         tk = np.concatenate([[t], pts])
         dt = np.diff(tk)
         c = tk[:-1] - dt * np.arange(n)
         U = np.vstack([dt, c])
         pd = np.concatenate([self.p, d, self.u_chunk])
-        out = integ(x0=w[states] if states else np.zeros(1), z0=w[algs], p=pd, u=U)
+        out = integ(x0=w[states] if states else np.zeros(1), z0=w[zrem], p=pd, u=U)
         st = integ.stats()
         self.stats["steps"] += int(st.get("nsteps", 0))
         self.stats["residual_evaluations"] += int(st.get("nfevals", 0))
         self.stats["jacobian_evaluations"] += int(st.get("nlinsetups", 0))
         self.stats["integrator_calls"] += 1
         W = np.zeros((len(w), n))
+        X = np.asarray(out["xf"]).reshape(-1, n)
+        Z = np.asarray(out["zf"]).reshape(len(zrem), n)
         if states:
-            W[states, :] = np.asarray(out["xf"]).reshape(len(states), n)
-        W[algs, :] = np.asarray(out["zf"]).reshape(len(algs), n)
+            W[states, :] = X
+        W[zrem, :] = Z
+        if elim:
+            rec = info["reconstruct"].map(n)
+            W[elim, :] = np.asarray(rec(X if states else np.zeros((0, n)), Z, self.p, d, self.u_chunk,
+                                        np.asarray(pts, dtype=float))).reshape(len(elim), n)
         return W
 
     def _integrate(self, t, w, d, pts):

@@ -27,7 +27,7 @@ class BouncingMass(Component):
         Vertical velocity, positive upwards, v(0) = 0 (fixed).
     """
 
-    e = Parameter(0.8, unit="1", min=0.0, max=1.0, description="Coefficient of restitution")
+    e = Parameter(0.8, min=0.0, max=1.0, description="Coefficient of restitution")
     g = Parameter(9.81, unit="m/s2", description="Gravitational acceleration")
     h = Variable(1.0, unit="m", fixed=True, description="Height above the ground")
     v = Variable(0.0, unit="m/s", fixed=True, description="Vertical velocity, positive upwards")

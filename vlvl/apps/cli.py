@@ -1,0 +1,307 @@
+"""The ``vlvl`` command line.
+
+::
+
+    vlvl scenarios                          list the named scenarios
+    vlvl run SCENARIO [--out DIR] [--t-end S] [--dt S] [--set PATH=VALUE ...] [--no-plots]
+    vlvl info MODEL                         model summary: states, events, parameters, inputs, outputs
+    vlvl export-fmu MODEL OUT.fmu [--fmi 2.0|3.0] [--kind cs|me]
+
+Exit codes: 0 success, 1 a modelling or simulation error (one-line message on
+stderr; a failed run still writes its partial CSV and MCAP), 2 a usage error
+(unknown scenario or model, malformed argument).
+"""
+from __future__ import annotations
+
+import argparse
+import difflib
+import os
+import sys
+import time as _time
+from pathlib import Path
+
+from .. import __version__
+from ..core import SimulationError, VlvlError, compile as _compile
+from .scenarios import Registry, UnknownNameError
+
+EXIT_OK, EXIT_ERROR, EXIT_USAGE = 0, 1, 2
+
+
+# ------------------------------------------------------------------ helpers
+def _set_value(text: str) -> tuple[str, float]:
+    """``PATH=VALUE`` with a numeric value (argparse type)."""
+    path, sep, value = text.partition("=")
+    path, value = path.strip(), value.strip()
+    if not sep or not path or not value:
+        raise argparse.ArgumentTypeError(f"expected PATH=VALUE, got '{text}'")
+    try:
+        return path, float(value)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{path}: value '{value}' is not a number") from None
+
+
+def _positive(text: str) -> float:
+    try:
+        v = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"'{text}' is not a number") from None
+    if not v > 0 or v == float("inf"):
+        raise argparse.ArgumentTypeError(f"{text} must be a positive finite number")
+    return v
+
+
+def _error(message: str, code: int = EXIT_ERROR) -> int:
+    lines = str(message).strip().splitlines() or ["unknown error"]
+    sys.stderr.write(f"vlvl: error: {lines[0]}\n")
+    for line in lines[1:]:
+        sys.stderr.write(f"  {line}\n")
+    sys.stderr.flush()
+    return code
+
+
+def _check_overrides(model, overrides: dict):
+    """Every ``--set`` path must name a tunable parameter (or a vector/matrix of them)."""
+    known = model.parameters()
+    for path in overrides:
+        if path in known or any(n.startswith(path + "[") for n in known):
+            continue
+        close = difflib.get_close_matches(path, list(known), n=3, cutoff=0.6)
+        listing = list(known)[:12]
+        more = f" ... ({len(known)} in all; see 'vlvl info')" if len(known) > 12 else ""
+        hint = f" (did you mean {', '.join(close)}?)" if close else ""
+        raise VlvlError(f"--set {path}: unknown parameter path '{path}' in model {model.name}{hint}; "
+                        f"tunable parameters: {', '.join(listing) or '(none)'}{more}")
+
+
+def _unit_label(units: dict, names) -> str:
+    us = sorted({units.get(n, "") for n in names} - {""})
+    return ", ".join(us)
+
+
+def write_plots(result, plots, out_dir, stem) -> list[Path]:
+    """One PNG per ``(title, [signal names])`` entry: ``out_dir/stem_<k>.png`` (k from 1)."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    paths = []
+    units = dict(getattr(result, "units", {}) or {})
+    for k, (title, signals) in enumerate(plots, start=1):
+        present = [s for s in signals if s in result]
+        for s in signals:
+            if s not in present:
+                sys.stderr.write(f"vlvl: warning: plot '{title}': '{s}' is not recorded, skipped\n")
+        if not present:
+            continue
+        fig = Figure(figsize=(8, 4.5), dpi=100)
+        FigureCanvasAgg(fig)
+        ax = fig.add_subplot(1, 1, 1)
+        for s in present:
+            y = result[s]
+            if y.ndim == 1:
+                ax.plot(result.t, y, label=s + (f" [{units[s]}]" if units.get(s) else ""))
+            else:
+                for j in range(y.shape[1]):
+                    ax.plot(result.t, y[:, j], label=f"{s}[{j + 1}]")
+        for te, _ in result.events[:200]:
+            ax.axvline(te, color="0.85", linewidth=0.6, zorder=0)
+        ax.set_title(title)
+        ax.set_xlabel("time [s]")
+        ax.set_ylabel(_unit_label(units, present))
+        ax.grid(True, alpha=0.4)
+        ax.legend(loc="best", fontsize="small")
+        fig.tight_layout()
+        p = Path(out_dir) / f"{stem}_{k}.png"
+        fig.savefig(p)
+        paths.append(p)
+    return paths
+
+
+def _write_logs(res, model, scenario, out_dir, metadata) -> tuple[Path, Path]:
+    out_dir.mkdir(parents=True, exist_ok=True)
+    csv_path = out_dir / f"{scenario.name}.csv"
+    mcap_path = out_dir / f"{scenario.name}.mcap"
+    res.to_csv(csv_path)
+    res.to_mcap(mcap_path, model=model, metadata=metadata)
+    return csv_path, mcap_path
+
+
+# ------------------------------------------------------------------ commands
+def _cmd_scenarios(args, reg: Registry) -> int:
+    scs = reg.scenarios()
+    width = max((len(s.name) for s in scs), default=0)
+    for s in scs:
+        print(f"{s.name:<{width}}  {s.description}")
+    return EXIT_OK
+
+
+def _cmd_run(args, reg: Registry) -> int:
+    scenario = reg.scenario(args.scenario)
+    out_dir = Path(args.out) if args.out else Path("out") / scenario.name
+    t_end = args.t_end if args.t_end is not None else scenario.t_end
+    dt_out = args.dt if args.dt is not None else scenario.dt_out
+    overrides = dict(args.set or [])
+    params = dict(scenario.params)
+    params.update(overrides)
+
+    t0 = _time.perf_counter()
+    model = _compile(scenario.build())
+    compile_time = _time.perf_counter() - t0
+    _check_overrides(model, overrides)
+    metadata = {"scenario": scenario.name, "t_end": t_end, "dt_out": dt_out,
+                "overrides": ", ".join(f"{k}={v!r}" for k, v in overrides.items()),
+                "compile_time_s": compile_time}
+    print(f"{scenario.name}: model {model.name} compiled in {compile_time:.2f} s; simulating to t = {t_end:g} s")
+    try:
+        res = model.simulate(t_end=t_end, dt_out=dt_out, inputs=scenario.inputs, params=params,
+                             progress=True)
+    except SimulationError as exc:
+        partial = exc.result
+        if partial is not None and len(partial.t):
+            csv_path, mcap_path = _write_logs(partial, model, scenario, out_dir, metadata)
+            sys.stderr.write(f"vlvl: partial result up to t = {partial.t[-1]:g} s written to "
+                             f"{csv_path} and {mcap_path}\n")
+        return _error(str(exc))
+
+    csv_path, mcap_path = _write_logs(res, model, scenario, out_dir, metadata)
+    pngs = [] if args.no_plots else write_plots(res, scenario.plots, out_dir, scenario.name)
+    print(f"output folder: {out_dir.resolve()}")
+    print(f"  {mcap_path.name}, {csv_path.name}" + "".join(f", {p.name}" for p in pngs))
+    st = res.stats
+    print(f"compile {compile_time:.2f} s, simulate {res.t[-1] - res.t[0]:g} s in {st.get('wall_time', 0.0):.2f} s wall "
+          f"(real-time factor {st.get('real_time_factor', float('nan')):.3g}), {len(res.events)} events, "
+          f"{len(res.t)} rows")
+    return EXIT_OK
+
+
+def _cmd_info(args, reg: Registry) -> int:
+    model = _compile(reg.model(args.model))
+    info = {v.name: v for v in model.variables()}
+
+    def line(name, extra=""):
+        v = info.get(name)
+        unit = f" [{v.unit}]" if v is not None and v.unit else ""
+        desc = f"  {v.description}" if v is not None and v.description else ""
+        return f"  {name}{unit}{extra}{desc}"
+
+    print(model.summary())
+    states = model.states()
+    algs = [v.name for v in model.variables() if v.kind == "algebraic"]
+    print(f"\nstates ({len(states)}):")
+    print("\n".join(line(n) for n in states) or "  (none)")
+    print(f"\nalgebraic unknowns ({len(algs)}):")
+    print("\n".join(line(n) for n in algs) or "  (none)")
+    events = model.events()
+    print(f"\nevents ({len(events)}):")
+    print("\n".join(f"  {e}" for e in events) or "  (none)")
+    pinfo = model.parameter_info()
+    print(f"\nparameters ({len(pinfo)}):")
+    print("\n".join(f"  {p.name} = {p.value:g}" + (f" {p.unit}" if p.unit else "")
+                    + (f"  {p.description}" if p.description else "") for p in pinfo) or "  (none)")
+    ins = model.inputs()
+    print(f"\ninputs ({len(ins)}):")
+    print("\n".join(line(n) for n in ins) or "  (none)")
+    outs = model.outputs()
+    print(f"\noutputs ({len(outs)}):")
+    print("\n".join(line(n) for n in outs) or "  (none)")
+    return EXIT_OK
+
+
+def _cmd_export_fmu(args, reg: Registry) -> int:
+    model = _compile(reg.model(args.model))
+    out = model.export_fmu(args.out, fmi_version=args.fmi, kind=args.kind)
+    print(f"wrote {out or args.out} (FMI {args.fmi}, {'co-simulation' if args.kind == 'cs' else 'model exchange'})")
+    return EXIT_OK
+
+
+# ------------------------------------------------------------------ parser
+_EPILOG = """commands:
+  scenarios            list the named scenarios
+  run SCENARIO         simulate a scenario; write SCENARIO.mcap, SCENARIO.csv and PNG plots
+  info MODEL           print a model's summary: states, events, parameters, inputs, outputs
+  export-fmu MODEL OUT.fmu
+                       export a named model as an FMU
+
+exit codes: 0 success, 1 model or simulation error, 2 usage error (unknown name, bad argument)"""
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(
+        prog="vlvl", formatter_class=argparse.RawDescriptionHelpFormatter,
+        description="Acausal plant models of vertical-landing vehicles: run scenarios, inspect and export models.",
+        epilog=_EPILOG)
+    p.add_argument("--version", action="version", version=f"vlvl {__version__}")
+    sub = p.add_subparsers(dest="command", metavar="COMMAND", help="one of the commands below; "
+                           "'vlvl COMMAND --help' for its options")
+
+    s = sub.add_parser("scenarios", description="List the named scenarios.")
+    s.set_defaults(func=_cmd_scenarios)
+
+    r = sub.add_parser("run", description="Compile and simulate a scenario; write DIR/SCENARIO.mcap, "
+                       "DIR/SCENARIO.csv and DIR/SCENARIO_<k>.png.")
+    r.add_argument("scenario", metavar="SCENARIO", help="scenario name (see 'vlvl scenarios')")
+    r.add_argument("--out", metavar="DIR", help="output folder (default: ./out/SCENARIO)")
+    r.add_argument("--t-end", metavar="S", type=_positive, help="end time in s (default: the scenario's)")
+    r.add_argument("--dt", metavar="S", type=_positive, help="output grid step in s (default: the scenario's)")
+    r.add_argument("--set", metavar="PATH=VALUE", type=_set_value, action="append",
+                   help="override a parameter by dotted path (numbers only); repeatable")
+    r.add_argument("--no-plots", action="store_true", help="do not write PNG plots")
+    r.set_defaults(func=_cmd_run)
+
+    i = sub.add_parser("info", description="Print a named model's summary: "
+                       "states, algebraic unknowns, events, parameters, inputs, outputs.")
+    i.add_argument("model", metavar="MODEL", help="model name")
+    i.set_defaults(func=_cmd_info)
+
+    e = sub.add_parser("export-fmu", description="Export a named model as a self-contained FMU.")
+    e.add_argument("model", metavar="MODEL", help="model name")
+    e.add_argument("out", metavar="OUT.fmu", help="FMU file to write")
+    e.add_argument("--fmi", choices=["2.0", "3.0"], default="2.0", help="FMI version (default 2.0)")
+    e.add_argument("--kind", choices=["cs", "me"], default="cs",
+                   help="co-simulation (cs, default) or model exchange (me)")
+    e.set_defaults(func=_cmd_export_fmu)
+    return p
+
+
+def _exit_code(code) -> int:
+    if code is None:
+        return EXIT_OK
+    if isinstance(code, int):
+        return code
+    sys.stderr.write(f"{code}\n")
+    return EXIT_ERROR
+
+
+def main(argv=None, *, registry: Registry | None = None) -> int:
+    """Entry point of the ``vlvl`` console script; returns the exit code.
+
+    ``argv`` defaults to ``sys.argv[1:]``; ``registry`` (default ``Registry()``)
+    supplies the scenarios and models, e.g. extra ones in tests.
+    """
+    parser = build_parser()
+    try:
+        args = parser.parse_args(argv)
+    except SystemExit as exc:   # --help, --version and usage errors: return instead of exiting
+        return _exit_code(exc.code)
+    if args.command is None:
+        parser.print_help()
+        return EXIT_USAGE
+    try:
+        reg = registry if registry is not None else Registry()
+        return args.func(args, reg)
+    except UnknownNameError as exc:
+        return _error(str(exc), EXIT_USAGE)
+    except VlvlError as exc:
+        return _error(str(exc))
+    except KeyboardInterrupt:
+        sys.stderr.write("vlvl: interrupted\n")
+        return 130
+    except BrokenPipeError:
+        try:
+            sys.stdout = open(os.devnull, "w")  # noqa: SIM115 - silence the flush at interpreter exit
+        except OSError:
+            pass
+        return EXIT_ERROR
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -10,7 +10,7 @@ from .models import CartesianPendulum, MassSpringDamper, msd_solution
 
 def test_mass_spring_damper_closed_form():
     model = vl.compile(MassSpringDamper())
-    assert model.states() == ["mass.s", "der(mass.s)"]
+    assert model.states() == ["mass.s", "mass.v"]
     res = model.simulate(t_end=5.0, dt_out=0.01)
     assert res.t[0] == 0.0 and res.t[-1] == pytest.approx(5.0)
     assert len(res.t) == 501

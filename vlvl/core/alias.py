@@ -268,8 +268,10 @@ def eliminate_derivative_aliases(flat, result: AliasResult, keep_names: set):
                     blev.append(ca.SX.sym(f"der({blev[-1].name()})"))
                 src.append(sym)
                 dst.append(sign * blev[tgt_level])
-                info = flat.level_info.setdefault((base, tgt_level), {"aliases": []})
+                info = flat.level_info.setdefault((base, tgt_level), {"aliases": [], "same": []})
                 info["aliases"].append("der(" * m + vname + ")" * m)
+                if sign > 0 and m == 0:
+                    info.setdefault("same", []).append(vname)
                 old = flat.level_info.pop((vname, m), None)
                 if old:
                     info["aliases"].extend(old.get("aliases", []))

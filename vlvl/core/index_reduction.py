@@ -90,11 +90,16 @@ def build_levels(flat, t: ca.SX, input_slopes: dict) -> tuple[list[Unknown], dic
         lv = flat.levels.get(v.name, [v.sym])
         for level, sym in enumerate(lv):
             info = flat.level_info.get((v.name, level), {})
-            u = Unknown(der_name(v.name, level), v.name, level, sym,
+            aliases = list(info.get("aliases", []))
+            same = info.get("same", [])
+            prefix = v.name.rsplit(".", 1)[0] if "." in v.name else ""
+            own = [a for a in same if (a.rsplit(".", 1)[0] if "." in a else "") == prefix]
+            display = (own or same or [der_name(v.name, level)])[0] if level > 0 else v.name
+            u = Unknown(display, v.name, level, sym,
                         start=v.start if level == 0 else info.get("start"),
                         fixed=v.fixed if level == 0 else info.get("fixed", False),
                         nominal=v.nominal if level == 0 else info.get("nominal"),
-                        component=v.component, aliases=list(info.get("aliases", [])))
+                        component=v.component, aliases=aliases)
             index[sym.name()] = len(unknowns)
             unknowns.append(u)
     return unknowns, index

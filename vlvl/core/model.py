@@ -248,6 +248,7 @@ class Model:
                 names.append(n)
                 exprs.append(e)
 
+        idx_w.update({u.name: k for k, u in enumerate(red.unknowns)})
         for n in all_names:
             if n in input_expr:
                 add(n, input_expr[n])
@@ -264,6 +265,7 @@ class Model:
                 add(alias, self._aliases.substitutions[target])
         for k, u in enumerate(red.unknowns):
             add(u.name, u.sym)
+            add(u.sym.name(), u.sym)
         for n, e in self._aliases.substitutions.items():
             add(n, e)
         out = _vcat(exprs)

@@ -130,6 +130,7 @@ def _connection_sets(comps):
     bus_uf = _merge_buses(comps)
     uf = _UF()
     objs = {}
+    writers = {}
     for comp in comps:
         for conns in comp._connections:
             elems = []
@@ -138,6 +139,7 @@ def _connection_sets(comps):
                     continue
                 el = _element(c, comp, bus_uf)
                 objs.setdefault(el, []).append(c)
+                writers.setdefault(el, comp.path)
                 uf.add(el)
                 elems.append(el)
             for el in elems[1:]:
@@ -146,6 +148,7 @@ def _connection_sets(comps):
     for bid in bus_uf.parent:
         members.setdefault(bus_uf.find(bid), []).append(bid)
     _connection_sets.bus_members = members
+    _connection_sets.writers = writers
     _connection_sets.bus_objs = _merge_buses.buses
     return uf.groups(), objs
 
@@ -447,10 +450,10 @@ def _connection_equations(root, comps, groups, objs, bus_values, flat, syms):
         if not members:
             continue
         first = members[0][0]
+        where = _connection_sets.writers.get(group[0], first.owner.path)
         if isinstance(first, SignalConnector):
-            _causal_set(members, buses, bus_values, flat, syms)
+            _causal_set(members, buses, bus_values, flat, syms, where)
         else:
-            where = first.owner.path
             for fname, fdecl in type(first).fields().items():
                 vals = [(_value(c, syms, fname), inside) for c, inside in members]
                 if fdecl.is_flow:
@@ -490,7 +493,7 @@ def _connection_equations(root, comps, groups, objs, bus_values, flat, syms):
                                                          "unconnected"))
 
 
-def _causal_set(members, buses, bus_values, flat, syms):
+def _causal_set(members, buses, bus_values, flat, syms, where):
     sources = [c for c, inside in members
                if (inside and c.causality == "output") or (not inside and c.causality == "input")]
     names = ", ".join(c.path for c, _ in members)
@@ -519,8 +522,8 @@ def _causal_set(members, buses, bus_values, flat, syms):
                 continue
             seen.add(key)
             if src.vtype != "real":
-                flat.discrete_equations.append(DiscreteEq(tv[k].name(), sval[k], src.owner.path,
+                flat.discrete_equations.append(DiscreteEq(tv[k].name(), sval[k], where,
                                                           f"connect from {src.path}"))
             else:
-                flat.equations.append(FlatEq(tv[k] - sval[k], src.owner.path, f"connect from {src.path}",
+                flat.equations.append(FlatEq(tv[k] - sval[k], where, f"connect from {src.path}",
                                              "connect"))

@@ -79,8 +79,7 @@ def solve_initial(model, p, d, u, t0, w_start, fixed, max_iter=60, tol=1e-10):
     # state candidates keep their start values if they can; other unknowns move freely
     weight = np.where(np.array(red.var_deriv) >= 0, 1.0, 1e4) * nominal
     s = weight[free]
-    n_eq = len(red.equations)
-    last = None
+    scale_rows = np.ones(0)
     for it in range(max_iter):
         F = np.concatenate([np.asarray(model.f_res(w, p, d, u, t0)).ravel(),
                             np.asarray(model.f_init_eq(w, p, d, u, t0)).ravel()])
@@ -88,10 +87,13 @@ def solve_initial(model, p, d, u, t0, w_start, fixed, max_iter=60, tol=1e-10):
             bad = np.flatnonzero(~np.isfinite(F))[:5]
             raise InitializationError("initial equations evaluate to NaN/inf: " + "; ".join(
                 _eq_label(model, i) for i in bad))
-        err = np.max(np.abs(F)) if F.size else 0.0
         J = sp.vstack([_sparse(model.f_jac(w, p, d, u, t0)), _sparse(model.f_init_jac(w, p, d, u, t0))]).tocsc()
-        scale_rows = np.maximum(1.0, np.asarray(abs(J).max(axis=1).todense()).ravel() if J.shape[1] else 1.0)
-        if err < tol * max(1.0, np.max(np.abs(w)) if w.size else 1.0) or (last is not None and err < 1e-14):
+        # each residual is measured against the size of its terms: |J_ij| * max(|w_j|, nominal_j)
+        mag = sp.diags(np.maximum(np.abs(w), nominal)) if w.size else sp.eye(0)
+        scale_rows = np.asarray(abs(J @ mag).max(axis=1).todense()).ravel() if J.shape[1] else np.ones(F.size)
+        scale_rows = np.maximum(scale_rows, 1e-300)
+        err = np.max(np.abs(F) / np.maximum(scale_rows, 1.0)) if F.size else 0.0
+        if err < 1e-13 or (np.max(np.abs(F) / scale_rows) < 1e-13 if F.size else True):
             return w
         Js = (J[:, free] @ sp.diags(s)).tocsc()
         A = (Js @ Js.T).tocsc()
@@ -114,9 +116,10 @@ def solve_initial(model, p, d, u, t0, w_start, fixed, max_iter=60, tol=1e-10):
                 break
             step *= 0.5
         w = wt
-        last = err
     F = np.concatenate([np.asarray(model.f_res(w, p, d, u, t0)).ravel(),
                         np.asarray(model.f_init_eq(w, p, d, u, t0)).ravel()])
+    if F.size == 0 or np.max(np.abs(F) / np.maximum(scale_rows, 1.0)) < 1e-9:
+        return w   # converged as far as rounding allows
     worst = np.argsort(-np.abs(F))[:5]
     fixed_names = [red.unknowns[k].name for k in np.flatnonzero(fixed)][:12]
     raise InitializationError(

@@ -240,9 +240,20 @@ class Simulation:
                         break
                     pts = pts[:max(k for k in _LEVELS if k < len(pts))]
                 self.u_chunk = u
+                pending = None
+                tr = self._next_time_relation(t, float(pts[-1]), w, d)
+                if tr is not None:      # a relation on time alone: an exact time event
+                    t_ev, crossed_t = tr
+                    pts = np.append(pts[pts < t_ev - 1e-13 * max(1.0, abs(t_ev))], t_ev)
+                    n = max(k for k in _LEVELS if k <= len(pts))
+                    if n == len(pts):
+                        pending = crossed_t
+                    pts = pts[:n]
                 n_try = len(pts)
                 W, ok_upto = self._integrate(t, w, d, pts)
                 pts = pts[:ok_upto]
+                if ok_upto < n_try:
+                    pending = None
                 k_bad = self._first_bad_selection(pts, W, d)
                 if k_bad is not None:
                     pts, W = pts[:k_bad + 1], W[:, :k_bad + 1]
@@ -253,7 +264,13 @@ class Simulation:
                         if self._is_output(tk, out_set):
                             self._record(tk, W[:, k], d, u)
                     t, w = float(pts[-1]), W[:, -1].copy()
-                    if abs(t - nxt_te) <= 1e-13 * max(1.0, abs(t)) and t < self.t1:
+                    if pending is not None:
+                        desc = "; ".join(f"{m.relation_info[i][0] or '(root)'}: {m.relation_info[i][1]}"
+                                         f" becomes {'true' if v else 'false'}" for i, v in pending.items())
+                        w, d = self._event(t, w, d, u, pending, desc)
+                        self.stats["time_events"] += 1
+                        hit = True   # restart short, like after any event
+                    elif abs(t - nxt_te) <= 1e-13 * max(1.0, abs(t)) and t < self.t1:
                         u = self.inputs.vector(t, min(t + self.detect_dt, self.t1))
                         w, d = self._event(t, w, d, u, {}, "time event (input)")
                         self.stats["time_events"] += 1
@@ -384,16 +401,52 @@ class Simulation:
     def _signs(self, g):
         return np.where(self.strict, g > 0, g >= 0)
 
+    def _next_time_relation(self, t, t_end, w, d):
+        """First switching instant in (t, t_end] of a relation that depends on time only (bisection)."""
+        tmask = self.m.relation_time_only
+        if not tmask.any() or t_end <= t:
+            return None
+        m = self.m
+        r = d[self.nv:self.nv + self.nr]
+        ts = np.linspace(t, t_end, 65)
+        G = np.asarray(m.f_ind.map(65)(w, self.p, d, self.u_chunk, ts)).reshape(self.nr, 65)
+        best = None
+        for i in np.flatnonzero(tmask):
+            s = self._signs(G[i]).astype(float)
+            k = np.flatnonzero((s[1:] != r[i]) & (np.abs(G[i, 1:]) > 1e-12))
+            if not k.size:
+                continue
+            a, b = ts[k[0]], ts[k[0] + 1]
+            if best is not None and a >= best[0]:
+                continue
+            for _ in range(80):
+                mid = 0.5 * (a + b)
+                gm = float(np.asarray(m.f_ind(w, self.p, d, self.u_chunk, mid)).ravel()[i])
+                if (gm > 0 if self.strict[i] else gm >= 0) != bool(r[i]) and abs(gm) > 1e-12:
+                    b = mid
+                else:
+                    a = mid
+                if b - a <= 1e-14 * max(1.0, abs(b)):
+                    break
+            if best is None or b < best[0]:
+                best = (b, {int(i): 1.0 - r[i]})
+            elif b == best[0]:
+                best[1][int(i)] = 1.0 - r[i]
+        return best
+
     def _crossings(self, g0, g1, r, gd0=None, gd1=None, h=None):
-        """Relations whose value differs from the sign at the interval end, or dip inside it."""
+        """Relations whose value differs from the sign at the interval end, or dip inside it.
+
+        Relations on time alone are handled as time events and skipped here.
+        """
         s1 = self._signs(g1).astype(float)
-        changed = np.flatnonzero((s1 != r) & (np.abs(g1) > 1e-12))
+        changed = np.flatnonzero((s1 != r) & (np.abs(g1) > 1e-12) & ~self.m.relation_time_only)
         if changed.size:
             return changed, True
         if gd0 is None or h is None:
             return changed, False
         # cubic Hermite check for a pair of crossings within the interval
-        same = (np.sign(g0) == np.sign(g1)) & (np.abs(g0) > 0)
+        same = (np.sign(g0) == np.sign(g1)) & (np.abs(g0) > 0) & ~self.m.relation_time_only
         sus = []
         for i in np.flatnonzero(same):
             p0, p1, m0, m1 = g0[i], g1[i], gd0[i] * h, gd1[i] * h

@@ -12,7 +12,8 @@ spring is stretched and a wave runs down the chain.
 
 Because ``der(s_rel)`` is taken of a quantity that is also fixed by the mass
 positions, the model needs index reduction (dummy derivatives), like a chain
-of MSL ``SpringDamper`` components.
+of MSL ``SpringDamper`` components. The free ``flange_b`` of the last mass is
+left unconnected on purpose (zero force); the compiler reports it as a warning.
 
 Run ``python examples/chain.py [n]`` to compile it, simulate 1 s and print
 the summary and solver statistics.

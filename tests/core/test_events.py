@@ -198,7 +198,7 @@ def test_fixed_delay_time_event():
     rise = [t for t, d in res.events if "becomes true" in d and "t_on" in d]
     k = np.flatnonzero(np.diff(res["y"]) > 0)
     assert len(k) == 1
-    assert res.t[k[0] + 1] == pytest.approx(0.337, abs=1e-12)     # time event: exact
+    assert res.t[k[0] + 1] == pytest.approx(0.337, abs=2e-12)     # time event: exact to the relation hysteresis
     assert rise == [] or rise[0] == pytest.approx(0.337, abs=1e-9)
 
 

@@ -7,7 +7,8 @@ from .interfaces import Flange, PartialCompliant, PartialRigid, PartialTwoFlange
 from .components import Damper, Fixed, Mass, Spring, SpringDamper
 from .sources import Force, Position
 from .sensors import PositionSensor, SpeedSensor, ForceSensor
+from .compliant import ElastoGap, PartialCompliantWithRelativeStates, PreloadedBacklash, Rod
 
 __all__ = ["Flange", "PartialCompliant", "PartialRigid", "PartialTwoFlanges", "Damper", "Fixed",
            "Mass", "Spring", "SpringDamper", "Force", "Position", "PositionSensor", "SpeedSensor",
-           "ForceSensor"]
+           "ForceSensor", "ElastoGap", "PartialCompliantWithRelativeStates", "PreloadedBacklash", "Rod"]

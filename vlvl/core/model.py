@@ -85,6 +85,13 @@ class SymbolLayout:
         return len(self.dv) + len(self.r) + len(self.c)
 
 
+def dm_to_numpy(dm) -> np.ndarray:
+    """Dense numpy copy of a CasADi DM, without the slow Python-list path for dense matrices."""
+    if dm.is_dense():
+        return np.array(dm.nonzeros()).reshape(dm.shape[1], dm.shape[0]).T
+    return np.asarray(dm.full())
+
+
 def _zero_inputs(model):
     return {n: 0.0 for n, *_ in model.layout.inputs}
 
@@ -275,6 +282,22 @@ class Model:
         self.output_names = names
         self._output_index = {n: k for k, n in enumerate(names)}
         self.f_out = ca.Function("outputs", [L.W, L.P, L.D, L.U, L.t], [out], ["w", "p", "d", "u", "t"], ["y"])
+
+    # ------------------------------------------------------------ evaluation helpers
+    def mapped(self, fn: ca.Function, n: int) -> ca.Function:
+        """``fn.map(n)``, cached: building a map is far costlier than evaluating it."""
+        key = ("map", fn.name(), id(fn), n)
+        out = self._integrators.get(key)
+        if out is None:
+            out = fn.map(n)
+            self._integrators[key] = out
+        return out
+
+    def eval_columns(self, fn: ca.Function, n: int, *args) -> np.ndarray:
+        """Evaluate ``fn`` on ``n`` columns at once; returns a dense (n_out, n) array (first output)."""
+        res = self.mapped(fn, n)(*args)
+        res = res[0] if isinstance(res, (list, tuple)) else res
+        return dm_to_numpy(res)
 
     # ------------------------------------------------------------ integrators
     def _partition(self, dummies):

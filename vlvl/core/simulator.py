@@ -104,7 +104,8 @@ class Simulation:
         self.events = []
         self.stats = {"steps": 0, "residual_evaluations": 0, "jacobian_evaluations": 0, "integrator_calls": 0,
                       "events": 0, "state_events": 0, "time_events": 0, "event_iterations": 0,
-                      "state_reselections": 0, "robust_calls": 0}
+                      "state_reselections": 0, "robust_calls": 0,
+                      "silent_relation_updates": 0}
         L = model.layout
         self.nv, self.nr, self.nc = len(L.dv), len(L.r), len(L.c)
         self.strict = model.relation_strict
@@ -258,7 +259,7 @@ class Simulation:
                 if k_bad is not None:
                     pts, W = pts[:k_bad + 1], W[:, :k_bad + 1]
                 # event detection on the chunk
-                hit = self._detect(t, w, d, pts, W)
+                hit, d = self._detect(t, w, d, pts, W)
                 if hit is None:
                     for k, tk in enumerate(pts):
                         if self._is_output(tk, out_set):
@@ -356,9 +357,8 @@ class Simulation:
             W[states, :] = X
         W[zrem, :] = Z
         if elim:
-            rec = info["reconstruct"].map(n)
-            W[elim, :] = np.asarray(rec(X if states else np.zeros((0, n)), Z, self.p, d, self.u_chunk,
-                                        np.asarray(pts, dtype=float))).reshape(len(elim), n)
+            W[elim, :] = m.eval_columns(info["reconstruct"], n, X if states else np.zeros((0, n)), Z, self.p, d,
+                                        self.u_chunk, np.asarray(pts, dtype=float)).reshape(len(elim), n)
         return W
 
     def _integrate(self, t, w, d, pts):
@@ -399,7 +399,7 @@ class Simulation:
 
     # ------------------------------------------------------------------ events
     def _signs(self, g):
-        return np.where(self.strict, g > 0, g >= 0)
+        return np.where(self.strict if np.ndim(g) == 1 else self.strict[:, None], g > 0, g >= 0)
 
     def _next_time_relation(self, t, t_end, w, d):
         """First switching instant in (t, t_end] of a relation that depends on time only (bisection)."""
@@ -409,7 +409,7 @@ class Simulation:
         m = self.m
         r = d[self.nv:self.nv + self.nr]
         ts = np.linspace(t, t_end, 65)
-        G = np.asarray(m.f_ind.map(65)(w, self.p, d, self.u_chunk, ts)).reshape(self.nr, 65)
+        G = m.eval_columns(m.f_ind, 65, w, self.p, d, self.u_chunk, ts).reshape(self.nr, 65)
         best = None
         for i in np.flatnonzero(tmask):
             s = self._signs(G[i]).astype(float)
@@ -434,87 +434,124 @@ class Simulation:
                 best[1][int(i)] = 1.0 - r[i]
         return best
 
-    def _crossings(self, g0, g1, r, gd0=None, gd1=None, h=None):
-        """Relations whose value differs from the sign at the interval end, or dip inside it.
+    def _flags(self, G, GD, tk, r):
+        """Per relation and interval: a sure crossing (sign at the end differs from the relation value)
+        or a suspected pair of crossings (cubic Hermite on values and rates dips across zero).
 
         Relations on time alone are handled as time events and skipped here.
         """
-        s1 = self._signs(g1).astype(float)
-        changed = np.flatnonzero((s1 != r) & (np.abs(g1) > 1e-12) & ~self.m.relation_time_only)
-        if changed.size:
-            return changed, True
-        if gd0 is None or h is None:
-            return changed, False
-        # cubic Hermite check for a pair of crossings within the interval
-        same = (np.sign(g0) == np.sign(g1)) & (np.abs(g0) > 0) & ~self.m.relation_time_only
-        sus = []
-        for i in np.flatnonzero(same):
-            p0, p1, m0, m1 = g0[i], g1[i], gd0[i] * h, gd1[i] * h
-            # extremum of the Hermite cubic on (0, 1)
-            a = 6 * p0 + 3 * m0 - 6 * p1 + 3 * m1
+        eps = 1e-12
+        act = ~self.m.relation_time_only[:, None]
+        S = self._signs(G).astype(float)
+        sure = (S[:, 1:] != r[:, None]) & (np.abs(G[:, 1:]) > eps) & act
+        h = np.diff(tk)[None, :]
+        p0, p1 = G[:, :-1], G[:, 1:]
+        m0, m1 = GD[:, :-1] * h, GD[:, 1:] * h
+        same = (np.sign(p0) == np.sign(p1)) & (p0 != 0) & act & ~sure
+        suspect = np.zeros_like(same)
+        if same.any():
+            a = 6 * p0 + 3 * m0 - 6 * p1 + 3 * m1       # derivative of the Hermite cubic: a s^2 + b s + c
             b = -6 * p0 - 4 * m0 + 6 * p1 - 2 * m1
-            cc = m0
-            roots = np.roots([a, b, cc]) if abs(a) > 1e-300 else \
-                np.array([-cc / b] if abs(b) > 1e-300 else [])
-            for s in np.real(roots[np.isreal(roots)]):
-                if 0 < s < 1:
-                    val = (2 * s**3 - 3 * s**2 + 1) * p0 + (s**3 - 2 * s**2 + s) * m0 + \
-                          (-2 * s**3 + 3 * s**2) * p1 + (s**3 - s**2) * m1
-                    if np.sign(val) != np.sign(p0) and abs(val) > 1e-12:
-                        sus.append(i)
-                        break
-        return np.array(sus, dtype=int), False
+            c = m0
+            with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+                disc = np.sqrt(np.maximum(b * b - 4 * a * c, 0.0))
+                q = -0.5 * (b + np.where(b >= 0, 1.0, -1.0) * disc)      # stable quadratic formula
+                roots = [q / a, c / q]
+            for sr in roots:
+                ok = same & np.isfinite(sr) & (sr > 0) & (sr < 1)
+                sr = np.where(ok, sr, 0.5)
+                val = (2 * sr**3 - 3 * sr**2 + 1) * p0 + (sr**3 - 2 * sr**2 + sr) * m0 + \
+                      (-2 * sr**3 + 3 * sr**2) * p1 + (sr**3 - sr**2) * m1
+                suspect |= ok & (np.sign(val) != np.sign(p0)) & (np.abs(val) > eps)
+        return sure, suspect, S
+
+    def _indicators(self, Wk, d, tk):
+        m = self.m
+        n = len(tk)
+        G = m.eval_columns(m.f_ind, n, Wk, self.p, d, self.u_chunk, tk).reshape(self.nr, n)
+        GD = m.eval_columns(m.f_ind_dot, n, Wk, self.p, d, self.u_chunk, tk).reshape(self.nr, n)
+        return G, GD
 
     def _detect(self, t, w, d, pts, W):
+        """First event in the chunk: (interval, t_e, w_e, crossed) or None; also the updated d.
+
+        A change of a relation that no equation uses and that fires nothing (for instance ``h < 0``
+        becoming false again after an impact) is applied at the detection point without localization
+        or restart.
+        """
         m = self.m
         if self.nr == 0:
-            return None
-        r = d[self.nv:self.nv + self.nr]
+            return None, d
         tk = np.concatenate([[t], pts])
         Wk = np.concatenate([w[:, None], W], axis=1)
-        n = len(tk)
-        U = self.u_chunk
-        fm = m.f_ind.map(n)
-        G = np.asarray(fm(Wk, self.p, d, U, tk)).reshape(self.nr, n)
-        GD = np.asarray(m.f_ind_dot.map(n)(Wk, self.p, d, U, tk)).reshape(self.nr, n)
-        for k in range(n - 1):
-            idx, sure = self._crossings(G[:, k], G[:, k + 1], r, GD[:, k], GD[:, k + 1], tk[k + 1] - tk[k])
-            if idx.size:
-                loc = self._localize(tk[k], Wk[:, k], tk[k + 1], d, r)
-                if loc is not None:
-                    te, we, crossed = loc
-                    return k, te, we, crossed
-        return None
+        G, GD = self._indicators(Wk, d, tk)
+        k0 = 0
+        while True:
+            r = d[self.nv:self.nv + self.nr]
+            sure, suspect, S = self._flags(G[:, k0:], GD[:, k0:], tk[k0:], r)
+            any_k = np.flatnonzero((sure | suspect).any(axis=0))
+            if not any_k.size:
+                return None, d
+            k = k0 + int(any_k[0])
+            idx = np.flatnonzero(sure[:, k - k0])
+            if idx.size and not suspect[:, k - k0].any() and not m.relation_in_equations[idx].any():
+                dd = d.copy()
+                dd[self.nv + idx] = S[idx, k - k0 + 1]
+                dv_new, cond, fire, _ = [np.asarray(x).ravel() for x in
+                                         m.f_event(Wk[:, k + 1], self.p, dd, self.u_chunk, tk[k + 1])]
+                if not fire.any() and np.array_equal(dv_new, d[:self.nv]):
+                    dd[self.nv + self.nr:] = cond
+                    d = dd
+                    self.stats["silent_relation_updates"] += 1
+                    k0 = k + 1
+                    if k0 >= len(tk) - 1:
+                        return None, d
+                    continue
+            loc = self._localize(tk[k], Wk[:, k], tk[k + 1], d, r)
+            if loc is not None:
+                te, we, crossed = loc
+                return (k, te, we, crossed), d
+            k0 = k + 1        # a suspected dip that is not there: keep scanning
+            if k0 >= len(tk) - 1:
+                return None, d
 
     def _localize(self, a, wa, b, d, r):
-        """Shrink [a, b] around the first crossing; return (t_e, w_e, {relation: new value})."""
-        m = self.m
-        nsub = 16
+        """Shrink [a, b] around the first crossing; return (t_e, w_e, {relation: new value}).
+
+        A 16-point sub-grid brackets the crossing; then a secant estimate from the indicator values
+        places two points around the root, so the bracket shrinks superlinearly.
+        """
         found = None
-        for level in range(12):
-            pts = np.linspace(a, b, nsub + 1)[1:]
+        pts = np.linspace(a, b, 17)[1:]
+        for level in range(40):
             W = self._call(a, wa, d, pts)
             tk = np.concatenate([[a], pts])
             Wk = np.concatenate([wa[:, None], W], axis=1)
-            U = self.u_chunk
-            G = np.asarray(m.f_ind.map(nsub + 1)(Wk, self.p, d, U, tk)).reshape(self.nr, nsub + 1)
-            GD = np.asarray(m.f_ind_dot.map(nsub + 1)(Wk, self.p, d, U, tk)).reshape(self.nr, nsub + 1)
-            hit = None
-            for k in range(nsub):
-                idx, sure = self._crossings(G[:, k], G[:, k + 1], r, GD[:, k], GD[:, k + 1], tk[k + 1] - tk[k])
-                if idx.size:
-                    hit = (k, idx, sure)
-                    break
-            if hit is None:
+            G, GD = self._indicators(Wk, d, tk)
+            sure, suspect, S = self._flags(G, GD, tk, r)
+            any_k = np.flatnonzero((sure | suspect).any(axis=0))
+            if not any_k.size:
                 return found
-            k, ch, sure = hit
-            a, b = tk[k], tk[k + 1]
-            wa = Wk[:, k]
-            if sure:
-                s1 = self._signs(G[:, k + 1]).astype(float)
-                found = (b, Wk[:, k + 1].copy(), {int(i): float(s1[i]) for i in ch})
-            if b - a <= self.event_tol * max(1.0, abs(b)):
+            k = int(any_k[0])
+            a, b, wa = tk[k], tk[k + 1], Wk[:, k]
+            est = None
+            ch = np.flatnonzero(sure[:, k])
+            if ch.size:
+                found = (b, Wk[:, k + 1].copy(), {int(i): float(S[i, k + 1]) for i in ch})
+                g0, g1 = G[ch[0], k], G[ch[0], k + 1]
+                if g0 != g1:
+                    est = a + (b - a) * g0 / (g0 - g1)
+            tol = self.event_tol * max(1.0, abs(b))
+            if b - a <= 2 * tol:
                 break
+            if est is not None:
+                delta = max(0.5 * tol, (0.01 if level == 0 else 1e-3) * (b - a))
+                inner = [x for x in (est - delta, est + delta) if a + 0.25 * tol < x < b - 0.25 * tol]
+                if not inner:
+                    break
+                pts = np.array(sorted(inner) + [b])
+            else:
+                pts = np.linspace(a, b, 17)[1:]
         return found
 
     def _event(self, t, w, d, u, crossed, desc):
@@ -598,7 +635,7 @@ class Simulation:
             Wm = np.stack(self.rows_w, axis=1)
             Dm = np.stack(self.rows_d, axis=1) if m.layout.nd else np.zeros((0, n))
             Um = np.stack(self.rows_u, axis=1) if m.layout.uin else np.zeros((0, n))
-            Y = np.asarray(m.f_out.map(n)(Wm, self.p, Dm, Um, np.array(self.rows_t))).reshape(-1, n).T
+            Y = m.eval_columns(m.f_out, n, Wm, self.p, Dm, Um, np.array(self.rows_t)).reshape(-1, n).T
         stats = dict(self.stats)
         stats["partial"] = partial
         units = {n_: (m._var_info[n_].unit if n_ in m._var_info else "") for n_ in m.output_names}

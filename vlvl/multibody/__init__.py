@@ -1,0 +1,10 @@
+"""3-D multibody mechanics (MSL ``Modelica.Mechanics.MultiBody``): connector ``Frame``, ``World``,
+parts, joints, forces and sensors. Formulation and measurements: ``docs/multibody.md``."""
+from .frames import Frame, Frame_a, Frame_b, Frame_resolve
+from .world import World
+from .parts import Body, BodyBox, BodyCylinder, BodyShape, CustomBody, Fixed, FixedRotation, FixedTranslation
+from .joints import FreeMotion, Prismatic, Revolute, Spherical, Universal
+
+__all__ = ["Frame", "Frame_a", "Frame_b", "Frame_resolve", "World", "Body", "BodyBox", "BodyCylinder",
+           "BodyShape", "CustomBody", "Fixed", "FixedRotation", "FixedTranslation", "FreeMotion",
+           "Prismatic", "Revolute", "Spherical", "Universal"]

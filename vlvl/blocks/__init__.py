@@ -1,7 +1,7 @@
 """Causal signal blocks (MSL Modelica.Blocks): math, continuous, sources, discrete and logical blocks."""
 from .interfaces import (INIT_PID_TYPES, INIT_TYPES, MIMO, MISO, MO, SI2SO, SISO, SO, Block, BooleanSISO,
                          BooleanSO, DiscreteBlock, DiscreteSISO, SignalSource)
-from .math import (Abs, Add, Add3, Division, Feedback, Gain, MatrixGain, Max, Min, Product, Replicator,
+from .math import (Abs, Add, Add3, Division, Element, Feedback, Gain, MatrixGain, Max, Min, Product, Replicator,
                    Sign, Sqrt, Sum)
 from .sources import (BooleanConstant, BooleanPulse, BooleanStep, Constant, Cosine, KinematicPTP, Pulse,
                       Ramp, SampleTrigger, Sine, Step, TimeTable)
@@ -12,7 +12,7 @@ from .continuous import (PI, PID, CriticalDamping, DeadZone, Der, Derivative, Fi
 __all__ = [
     "INIT_PID_TYPES", "INIT_TYPES", "MIMO", "MISO", "MO", "SI2SO", "SISO", "SO", "Block", "BooleanSISO",
     "BooleanSO", "DiscreteBlock", "DiscreteSISO", "SignalSource",
-    "Abs", "Add", "Add3", "Division", "Feedback", "Gain", "MatrixGain", "Max", "Min", "Product",
+    "Abs", "Add", "Add3", "Division", "Element", "Feedback", "Gain", "MatrixGain", "Max", "Min", "Product",
     "Replicator", "Sign", "Sqrt", "Sum",
     "BooleanConstant", "BooleanPulse", "BooleanStep", "Constant", "Cosine", "KinematicPTP", "Pulse", "Ramp",
     "SampleTrigger", "Sine", "Step", "TimeTable",

@@ -187,3 +187,28 @@ class MatrixGain(MIMO):
 
     def equations(self):
         self.eq(self.y, ca.mtimes(self.K, self.u))
+
+
+class Element(Block):
+    """Pick one element of a vector signal: ``y = u[index]`` (1-based, fixed at construction).
+
+    vlvl connects whole ports; this block stands in for MSL's element connections such as
+    ``connect(kinematicPTP.y[1], integrator.u)``.
+
+    Ports
+    -----
+    u : RealInput, vector of size nin
+    y : RealOutput
+    """
+
+    y = RealOutput(description="Selected element of u")
+
+    def __init__(self, nin: int = 1, index: int = 1, **kw):
+        super().__init__(**kw)
+        self.nin, self.index = int(nin), int(index)
+        if not 1 <= self.index <= self.nin:
+            raise ValueError(f"Element: index {index} outside 1..{nin}")
+        self.u = RealInput(shape=(self.nin,), description="Connector of Real input signals")
+
+    def equations(self):
+        self.eq(self.y, self.u[self.index - 1])

@@ -412,7 +412,7 @@ class Simulation:
         G = m.eval_columns(m.f_ind, 65, w, self.p, d, self.u_chunk, ts).reshape(self.nr, 65)
         best = None
         for i in np.flatnonzero(tmask):
-            s = self._signs(G[i]).astype(float)
+            s = (G[i] > 0 if self.strict[i] else G[i] >= 0).astype(float)
             k = np.flatnonzero((s[1:] != r[i]) & (np.abs(G[i, 1:]) > 1e-12))
             if not k.size:
                 continue

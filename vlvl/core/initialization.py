@@ -80,6 +80,7 @@ def solve_initial(model, p, d, u, t0, w_start, fixed, max_iter=60, tol=1e-10):
     weight = np.where(np.array(red.var_deriv) >= 0, 1.0, 1e4) * nominal
     s = weight[free]
     scale_rows = np.ones(0)
+    last_full = None
     for it in range(max_iter):
         F = np.concatenate([np.asarray(model.f_res(w, p, d, u, t0)).ravel(),
                             np.asarray(model.f_init_eq(w, p, d, u, t0)).ravel()])
@@ -107,6 +108,9 @@ def solve_initial(model, p, d, u, t0, w_start, fixed, max_iter=60, tol=1e-10):
         # damped step on the scaled residual norm
         step = 1.0
         base = np.linalg.norm(F / scale_rows)
+        w_full = w.copy()
+        w_full[free] += dw
+        last_full = w_full
         for _ in range(12):
             wt = w.copy()
             wt[free] += step * dw
@@ -122,11 +126,17 @@ def solve_initial(model, p, d, u, t0, w_start, fixed, max_iter=60, tol=1e-10):
         return w   # converged as far as rounding allows
     worst = np.argsort(-np.abs(F))[:5]
     fixed_names = [red.unknowns[k].name for k in np.flatnonzero(fixed)][:12]
-    raise InitializationError(
+    raise _stalled(last_full,
         "no consistent initial point: the equations and the fixed start values conflict.\n  largest residuals: "
         + "; ".join(f"{_eq_label(model, i)} = {F[i]:.3g}" for i in worst if abs(F[i]) > tol)
         + ("\n  fixed start values: " + ", ".join(fixed_names) if fixed_names else "")
         + "\n  hint: fix fewer start values (set fixed=False) or make them consistent")
+
+
+def _stalled(trial, message):
+    err = InitializationError(message)
+    err.trial = trial       # the last full Newton step: the caller may re-evaluate relations there
+    return err
 
 
 def _eq_label(model, i):

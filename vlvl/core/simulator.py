@@ -182,7 +182,21 @@ class Simulation:
         w = w_start
         for it in range(30):
             d = self._d(dv, r, c)
-            w = solve_initial(m, self.p, d, u0, self.t0, w, fixed)
+            try:
+                w = solve_initial(m, self.p, d, u0, self.t0, w, fixed)
+            except InitializationError as exc:
+                # Newton may stall at a mode boundary: switch the relations to the side the full step
+                # points to and try again
+                trial = getattr(exc, "trial", None)
+                if trial is None or self.nr == 0 or it == 29:
+                    raise
+                g = np.asarray(m.f_ind(trial, self.p, d, u0, self.t0)).ravel()
+                r_new = self._rel_from_g(g, r)
+                if np.array_equal(r_new, r):
+                    raise
+                r = r_new
+                w = np.where(np.isfinite(trial), trial, w)
+                continue
             dv_new, cond, _, _ = [np.asarray(x).ravel() for x in m.f_event(w, self.p, d, u0, self.t0)]
             g = np.asarray(m.f_ind(w, self.p, self._d(dv_new, r, cond), u0, self.t0)).ravel()
             r_new = self._rel_from_g(g, r)

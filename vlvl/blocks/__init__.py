@@ -8,6 +8,9 @@ from .sources import (BooleanConstant, BooleanPulse, BooleanStep, Constant, Cosi
 from .continuous import (PI, PID, CriticalDamping, DeadZone, Der, Derivative, FirstOrder, Integrator,
                          LimIntegrator, Limiter, LimPID, LowpassButterworth, Notch, RateLimiter,
                          SecondOrder, SlewRateLimiter, StateSpace, TransferFunction)
+from .discrete import PWM, Sampler, ZeroOrderHold
+from .logical import (And, GreaterThreshold, Hysteresis, Latch, LessThreshold, Not, OnDelay, Or,
+                      RSFlipFlop, Switch)
 
 __all__ = [
     "INIT_PID_TYPES", "INIT_TYPES", "MIMO", "MISO", "MO", "SI2SO", "SISO", "SO", "Block", "BooleanSISO",
@@ -19,4 +22,7 @@ __all__ = [
     "PI", "PID", "CriticalDamping", "DeadZone", "Der", "Derivative", "FirstOrder", "Integrator",
     "LimIntegrator", "Limiter", "LimPID", "LowpassButterworth", "Notch", "RateLimiter", "SecondOrder",
     "SlewRateLimiter", "StateSpace", "TransferFunction",
+    "PWM", "Sampler", "ZeroOrderHold",
+    "And", "GreaterThreshold", "Hysteresis", "Latch", "LessThreshold", "Not", "OnDelay", "Or", "RSFlipFlop",
+    "Switch",
 ]

@@ -209,32 +209,31 @@ class KinematicPTP(MO):
 class Pulse(SignalSource):
     """Periodic pulse: ``y = offset + amplitude`` during the first ``width`` % of each period.
 
-    The period start ``T_start`` is a discrete variable advanced by a when clause on
-    ``time >= T_start + period``; both edges are exact events.
+    The period count ``count`` is a discrete variable advanced by a when clause on
+    ``time >= startTime + (count + 1) period``; the period start is ``T_start = startTime +
+    count period``, and both edges are exact events. The simulation must start at or before
+    ``startTime + period``.
 
     Parameters
     ----------
-    amplitude; width : % of period (0..100); period : s; nperiod (< 0: infinite).
+    amplitude; width : % of period (0..100); period : s; nperiod : structural (< 0: infinite).
     Variables
     ---------
-    T_start : s
-        Start time of the current period (discrete). count : number of started periods.
+    count
+        Number of completed periods (discrete).
     """
 
     amplitude = Parameter(1.0, description="Amplitude of pulse")
     width = Parameter(50.0, min=0.0, max=100.0, description="Width of pulse in % of period")
     period = Parameter(1.0, unit="s", min=1e-300, description="Time for one period")
     nperiod = Parameter(-1, structural=True, description="Number of periods (< 0 means infinite)")
-    T_start = Variable(0.0, discrete=True, unit="s", description="Start time of current period")
     count = Integer(0, description="Period count")
 
     def equations(self):
-        self.initial_eq(self.T_start, self.startTime)
-        self.when(self.time >= self.T_start + self.period,
-                  self.assign(self.T_start, self.pre(self.T_start) + self.period),
-                  self.assign(self.count, self.pre(self.count) + 1))
+        t_start = self.startTime + self.count * self.period
+        self.when(self.time >= t_start + self.period, self.assign(self.count, self.pre(self.count) + 1))
         on = ca.logic_and(self.time >= self.startTime,
-                          self.time < self.T_start + self.width / 100.0 * self.period)
+                          self.time < t_start + self.width / 100.0 * self.period)
         npd = self.parameter_value("nperiod")
         if npd >= 0:
             on = ca.logic_and(on, self.count < npd)
@@ -274,47 +273,44 @@ class BooleanPulse(BooleanSO):
     width : % (0..100); period : s; startTime : s.
     Variables
     ---------
-    T_start : s
-        Start time of the current period (discrete).
+    count
+        Number of completed periods (discrete); the period start is ``startTime + count period``.
     """
 
     width = Parameter(50.0, min=0.0, max=100.0, description="Width of pulse in % of period")
     period = Parameter(1.0, unit="s", min=1e-300, description="Time for one period")
     startTime = Parameter(0.0, unit="s", description="Time instant of first pulse")
-    T_start = Variable(0.0, discrete=True, unit="s", description="Start time of current period")
+    count = Integer(0, description="Period count")
 
     def equations(self):
-        self.initial_eq(self.T_start, self.startTime)
-        self.when(self.time >= self.T_start + self.period,
-                  self.assign(self.T_start, self.pre(self.T_start) + self.period))
+        t_start = self.startTime + self.count * self.period
+        self.when(self.time >= t_start + self.period, self.assign(self.count, self.pre(self.count) + 1))
         self.eq(self.y, ca.logic_and(self.time >= self.startTime,
-                                     self.time < self.T_start + self.width / 100.0 * self.period))
+                                     self.time < t_start + self.width / 100.0 * self.period))
 
 
 class SampleTrigger(BooleanSO):
     """Sample instants ``startTime + k period``: ``y`` is true at each sample instant only.
 
-    Implemented with a discrete next-sample time ``t_next``: at ``time >= t_next`` a when clause
-    advances ``t_next`` by a period; ``y = time >= t_next`` is true during the event iteration of
-    the sample and false right after it, so ``when y`` downstream fires once per sample.
+    A discrete sample counter ``count`` gives the next sample time
+    ``t_next = startTime + count period``; ``y = time > t_next`` becomes true at the sample and the
+    when clause advances ``count`` in the same event iteration, so ``y`` is false again right
+    after it. The relation is strict so that a sample at the initial time is taken (just after it).
 
     Parameters
     ----------
     period : s; startTime : s.
     Variables
     ---------
-    t_next : s
-        Time of the next sample (discrete). count : number of samples so far.
+    count
+        Number of samples so far (discrete).
     """
 
     period = Parameter(0.01, unit="s", min=1e-300, description="Sample period")
     startTime = Parameter(0.0, unit="s", description="Time instant of first sample trigger")
-    t_next = Variable(0.0, discrete=True, unit="s", description="Time of next sample")
     count = Integer(0, description="Number of samples taken")
 
     def equations(self):
-        self.initial_eq(self.t_next, self.startTime)
-        self.when(self.time >= self.t_next,
-                  self.assign(self.t_next, self.pre(self.t_next) + self.period),
-                  self.assign(self.count, self.pre(self.count) + 1))
-        self.eq(self.y, self.time >= self.t_next)
+        trig = self.time > self.startTime + self.count * self.period
+        self.when(trig, self.assign(self.count, self.pre(self.count) + 1))
+        self.eq(self.y, trig)

@@ -5,6 +5,7 @@ about the axis of rotation; ``phi_rel = flange_b.phi - flange_a.phi``.
 """
 from .interfaces import Flange, PartialCompliant, PartialCompliantWithRelativeStates, PartialTwoFlanges
 from .components import Damper, Fixed, Inertia, Spring, SpringDamper
+from .backlash import ElastoBacklash
 
 __all__ = ["Flange", "PartialCompliant", "PartialCompliantWithRelativeStates", "PartialTwoFlanges",
-           "Damper", "Fixed", "Inertia", "Spring", "SpringDamper"]
+           "Damper", "Fixed", "Inertia", "Spring", "SpringDamper", "ElastoBacklash"]

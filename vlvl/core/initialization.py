@@ -97,14 +97,19 @@ def solve_initial(model, p, d, u, t0, w_start, fixed, max_iter=60, tol=1e-10):
         if err < 1e-13 or (np.max(np.abs(F) / scale_rows) < 1e-13 if F.size else True):
             return w
         Js = (J[:, free] @ sp.diags(s)).tocsc()
-        A = (Js @ Js.T).tocsc()
-        mu = 1e-14 * (abs(A).max() if A.nnz else 1.0) + 1e-300
+        # equilibrate rows: stiff contact laws and unit constraints differ by many orders of magnitude
+        rs = np.asarray(abs(Js).max(axis=1).todense()).ravel() if Js.shape[1] else np.ones(F.size)
+        rs = np.where(rs > 0, rs, 1.0)
+        Jn = (sp.diags(1.0 / rs) @ Js).tocsc()
+        Fn = F / rs
+        A = (Jn @ Jn.T).tocsc()
+        mu = 1e-12
         try:
             lu = spla.splu((A + mu * sp.eye(A.shape[0])).tocsc())
-            y = lu.solve(-F)
+            y = lu.solve(-Fn)
         except RuntimeError:
-            y = spla.lsqr(Js @ Js.T, -F)[0]
-        dw = s * (Js.T @ y)
+            y = spla.lsqr(A, -Fn)[0]
+        dw = s * (Jn.T @ y)
         # damped step on the scaled residual norm
         step = 1.0
         base = np.linalg.norm(F / scale_rows)

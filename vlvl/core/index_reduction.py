@@ -205,6 +205,19 @@ def select_dummies(red: ReducedDAE, jac_at_point) -> frozenset:
     return frozenset(dummies)
 
 
+def selection_has_choice(red: ReducedDAE, dummies: frozenset) -> bool:
+    """True if some dummy-derivative stage had more candidates than constraints (so a choice to monitor)."""
+    H = [i for i in range(len(red.equations)) if red.eq_deriv[i] < 0 and red.eq_parent[i] >= 0]
+    z = sorted({j for i in H for j in red.inc[i] if red.var_deriv[j] < 0})
+    while H:
+        if len(z) > len(H):
+            return True
+        M = [j for j in z if j in dummies]
+        H = [red.eq_parent[i] for i in H if red.eq_parent[red.eq_parent[i]] >= 0]
+        z = [red.var_parent[j] for j in M]
+    return False
+
+
 def selection_quality(red: ReducedDAE, dummies: frozenset, jac_at_point) -> float:
     """Ratio (<= 1) of the chosen blocks' conditioning to the best available; small means re-select."""
     H = [i for i in range(len(red.equations)) if red.eq_deriv[i] < 0 and red.eq_parent[i] >= 0]

@@ -28,7 +28,7 @@ import casadi as ca
 import numpy as np
 
 from .errors import InitializationError, SimulationError, VlvlError, ZenoError
-from .index_reduction import select_dummies, selection_quality
+from .index_reduction import select_dummies, selection_has_choice, selection_quality
 from .initialization import solve_initial, start_vector
 from .inputs import InputSet
 from .result import Result
@@ -210,10 +210,11 @@ class Simulation:
         return w, d, u0, dummies
 
     def _jac_fn(self, w, d, u, t):
-        J = self.m.f_jac(w, self.p, d, u, t)
+        from .initialization import _sparse
+        J = _sparse(self.m.f_jac(w, self.p, d, u, t)).tocsr()
 
         def at(rows, cols):
-            return np.asarray(J[rows, cols].full() if hasattr(J, "full") else J[rows, cols])
+            return J[rows][:, cols].toarray()
         return at
 
     def _select(self, w, d, u, t):
@@ -242,6 +243,7 @@ class Simulation:
         tevents = self.inputs.breakpoints(self.t0, self.t1)
         out_set = set(np.round(grid, 12).tolist())
         self._event_history = {}
+        self._choice_cache = {}
         try:
             while t < self.t1 - 1e-14 * max(1.0, abs(self.t1)):
                 nxt_te = next((te for te in tevents if te > t + 1e-14 * max(1.0, abs(t))), self.t1)
@@ -404,6 +406,11 @@ class Simulation:
         red = self.m.reduced
         if not red.index_reduced:
             return None
+        key = self.dummies
+        if key not in self._choice_cache:
+            self._choice_cache[key] = selection_has_choice(red, key)
+        if not self._choice_cache[key]:
+            return None          # every stage is square: nothing to re-select
         for k in range(len(pts)):
             u = self.u_chunk
             q = selection_quality(red, self.dummies, self._jac_fn(W[:, k], d, u, pts[k]))

@@ -111,9 +111,9 @@ def compare_signal(t_res, y_res, t_ref, r, name, tol=TOLERANCE) -> SignalCompari
         for k in np.flatnonzero(near):
             window = np.linspace(tk[k] - 2 * h, tk[k] + 2 * h, 9)
             dev[k] = min(dev[k], float(np.min(np.abs(np.interp(window, t_res, y_res) - rk[k]))))
-    rel = dev / (scale if scale > 0 else 1.0)
+    rel = dev / (scale + 1e-12 / tol)         # pass iff rel <= tol (absolute floor 1e-12 included)
     worst = int(np.argmax(rel)) if rel.size else 0
-    ok = bool(np.all(dev <= tol * scale + 1e-12))
+    ok = bool(np.all(rel <= tol))
     return SignalComparison(name, float(rel[worst]) if rel.size else 0.0, tol, ok,
                             float(tk[worst]) if tk.size else 0.0, scale)
 

@@ -44,13 +44,14 @@ class Latch(BooleanSISO):
     Variables
     ---------
     t_set : s
-        Time at which the latch was set (-1 while not set).
+        Time at which the latch was set (-1 while not set); later rising edges of ``u`` keep it.
     """
 
     t_set = Variable(-1.0, discrete=True, unit="s", description="Time at which y was set")
 
     def equations(self):
-        self.when(self.u, self.assign(self.y, 1.0), self.assign(self.t_set, self.time))
+        self.when(self.u, self.assign(self.y, 1.0),
+                  self.assign(self.t_set, ca.if_else(self.pre(self.y), self.pre(self.t_set), self.time)))
 
 
 class RSFlipFlop(Block):

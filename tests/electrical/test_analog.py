@@ -292,9 +292,10 @@ def test_floating_circuit_without_ground_is_structurally_singular():
     with pytest.raises(vl.StructuralError, match="structurally singular") as err:
         vl.compile(Floating())
     msg = str(err.value)
-    assert "variables not determined by any equation: " in msg
-    assert any(f"{c}." in msg.split("variables not determined by any equation: ")[1].split("\n")[0]
-               for c in ("source", "resistor", "capacitor"))
+    assert "more unknown(s) than equations among: " in msg
+    undetermined = msg.split("more unknown(s) than equations among: ")[1].split("\n")[0]
+    assert any(f"{c}." in undetermined for c in ("source", "resistor", "capacitor"))
+    assert ".v (" in undetermined           # the floating node potentials are among them
     assert "sum of flows i" in msg           # the redundant Kirchhoff current law is named
 
 

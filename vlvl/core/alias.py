@@ -60,6 +60,8 @@ def eliminate_aliases(flat, keep_names: set) -> AliasResult:
         if flat.parameters else None
 
     def numeric(expr):
+        if expr.is_constant():
+            return float(ca.DM(expr))
         e = ca.substitute(expr, pvals[0], pvals[1]) if pvals is not None else expr
         try:
             return float(ca.DM(ca.evalf(e)))
@@ -90,8 +92,13 @@ def eliminate_aliases(flat, keep_names: set) -> AliasResult:
         bind_cands = []
         changed = False
         for eq in flat.equations:
+            names = frozenset(x.name() for x in ca.symvar(eq.res))
+            if getattr(eq, "_not_alias", None) == names:
+                keep_eqs.append(eq)      # unchanged since it was last found not to be an alias
+                continue
             c = _classify(eq.res, var_syms, param_names)
             if c is None:
+                eq._not_alias = names
                 keep_eqs.append(eq)
             elif c[0] == "alias":
                 _, a, b, sign, off = c
@@ -125,7 +132,8 @@ def eliminate_aliases(flat, keep_names: set) -> AliasResult:
             members.setdefault(r, []).append((n, s_, o))
         for r, lst in members.items():
             for n, s_, o in lst:
-                _merge_start(vmap[r], vmap[n], s_, numeric(o))
+                if vmap[n].start is not None:
+                    _merge_start(vmap[r], vmap[n], s_, numeric(o))
         subs_from, subs_to = [], []
         for r, lst in members.items():
             target = binds.get(r, var_syms[r])
@@ -229,6 +237,7 @@ def eliminate_derivative_aliases(flat, result: AliasResult, keep_names: set):
             for level, sym in enumerate(lv[1:], start=1):
                 der_of[sym.name()] = (base, level)
         eliminated = {}
+        used_bases = set()
         for k, eq in enumerate(flat.equations):
             syms = ca.symvar(eq.res)
             if len(syms) != 2:
@@ -239,8 +248,7 @@ def eliminate_derivative_aliases(flat, result: AliasResult, keep_names: set):
                 continue
             v, d = vs[0], ds[0]
             base, level = der_of[d.name()]
-            if base == v.name() or v.name() in eliminated or base in eliminated or \
-                    any(b == v.name() for b, _, _, _ in eliminated.values()):
+            if base == v.name() or v.name() in eliminated or base in eliminated or v.name() in used_bases:
                 continue
             pair = ca.vertcat(v, d)
             jac = ca.jacobian(eq.res, pair)
@@ -253,6 +261,7 @@ def eliminate_derivative_aliases(flat, result: AliasResult, keep_names: set):
             if not (rest.is_constant() and float(ca.DM(rest)) == 0.0):
                 continue
             eliminated[v.name()] = (base, level, -j[1] / j[0], k)
+            used_bases.add(base)
         if not eliminated:
             break
         src, dst = [], []

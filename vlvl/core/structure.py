@@ -28,13 +28,19 @@ def max_matching(inc: list[set], n_vars: int, allowed=None):
     eq_of_var = [-1] * n_vars
     var_of_eq = [-1] * len(inc)
     adj = [sorted(j for j in s if allowed is None or allowed(j)) for s in inc]
-    # cheap greedy start
-    for i, js in enumerate(adj):
+    # cheap start: equations with few candidates first, each taking its least connected free unknown
+    deg = [0] * n_vars
+    for js in adj:
         for j in js:
-            if eq_of_var[j] < 0:
-                eq_of_var[j] = i
-                var_of_eq[i] = j
-                break
+            deg[j] += 1
+    for i in sorted(range(len(adj)), key=lambda k: len(adj[k])):
+        best = -1
+        for j in adj[i]:
+            if eq_of_var[j] < 0 and (best < 0 or deg[j] < deg[best]):
+                best = j
+        if best >= 0:
+            eq_of_var[best] = i
+            var_of_eq[i] = best
     for i in range(len(inc)):
         if var_of_eq[i] >= 0:
             continue
@@ -94,12 +100,37 @@ def check_balance(eq_labels: list[str], var_labels: list[str], inc: list[set]):
         lines[0] += " (under-determined)" if n_e < n_v else " (structurally singular)"
     elif n_e > n_v or un_e:
         lines[0] += " (over-determined)" if n_e > n_v else " (structurally singular)"
+    # Dulmage-Mendelsohn: everything reachable by alternating paths from the unmatched nodes
+    over = set(un_e)
+    stack = list(un_e)
+    while stack:
+        i = stack.pop()
+        for j in inc[i]:
+            e = eq_of_var[j]
+            if e >= 0 and e not in over:
+                over.add(e)
+                stack.append(e)
+    var_eqs = {}
+    for i, js in enumerate(inc):
+        for j in js:
+            var_eqs.setdefault(j, []).append(i)
+    under = set(un_v)
+    stack = list(un_v)
+    while stack:
+        j = stack.pop()
+        for i in var_eqs.get(j, []):
+            k = var_of_eq[i]
+            if k >= 0 and k not in under:
+                under.add(k)
+                stack.append(k)
     if un_v:
-        lines.append("variables not determined by any equation: " +
-                     ", ".join(var_labels[j] for j in un_v[:20]) + (" ..." if len(un_v) > 20 else ""))
+        names = [var_labels[j] for j in sorted(under, key=lambda j: (j not in un_v, j))]
+        lines.append(f"{len(un_v)} more unknown(s) than equations among: " +
+                     ", ".join(names[:20]) + (" ..." if len(names) > 20 else ""))
     if un_e:
-        lines.append("equations with no unknown left to solve for (redundant or conflicting): " +
-                     "; ".join(eq_labels[i] for i in un_e[:20]) + (" ..." if len(un_e) > 20 else ""))
+        names = [eq_labels[i] for i in sorted(over, key=lambda i: (i not in un_e, i))]
+        lines.append(f"{len(un_e)} equation(s) too many (redundant or conflicting) among: " +
+                     "; ".join(names[:20]) + (" ..." if len(names) > 20 else ""))
     if un_v:
         lines.append("hint: a port may be unconnected, an input unset, or a mass/inertia missing")
     raise StructuralError("\n  ".join(lines))

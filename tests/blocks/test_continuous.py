@@ -189,3 +189,77 @@ def test_lim_pid_limits_output_and_settles():
     pd = simulate(LimPIDLoop(controllerType="PD", k=5.0, Td=0.1, yMax=10.0, initType="InitialState"), 5.0)
     assert pd.final("plant.y") == pytest.approx(1.0 - 0.4 / 5.0, abs=1e-5)   # offset without I: k e = load
     assert "pid.D.x" in pd and "pid.I.y" not in pd
+
+
+class ResetDriven(vl.Component):
+    u = vl.BooleanInput()
+
+    def __init__(self):
+        super().__init__()
+        self.one = Constant(k=1.0)
+        self.it = Integrator(use_reset=True, y_start=0.25)
+        self.connect(self.one.y, self.it.u)
+        self.connect(self.u, self.it.reset)
+
+
+def test_integrator_reset_to_y_start():
+    res = vl.compile(ResetDriven()).simulate(t_end=1.0, dt_out=0.01, inputs={"u": lambda t: 0.4 < t < 0.5})
+    assert res.at("it.y", 0.3) == pytest.approx(0.55, abs=1e-9)
+    assert res.final("it.y") == pytest.approx(0.25 + 0.6, abs=1e-8)     # reset at t = 0.4
+
+
+def test_math_and_nonlinear_blocks():
+    from vlvl.blocks import (Abs, DeadZone, Division, Feedback, Limiter, Max, Min, Product, Sign,
+                             SlewRateLimiter, Sqrt, Sum)
+
+    class M(vl.Component):
+        def __init__(self):
+            super().__init__()
+            self.s = PlainSine(amplitude=2.0, f=1.0)
+            self.c = Constant(k=0.5)
+            self.lim = Limiter(uMax=1.0)
+            self.dz = DeadZone(uMax=1.0, uMin=-0.5)
+            self.abs = Abs()
+            self.sign = Sign()
+            self.sqrt = Sqrt()
+            self.slew = SlewRateLimiter(Rising=3.0, Td=1e-4)
+            self.mx, self.mn, self.prod, self.div, self.fb = Max(), Min(), Product(), Division(), Feedback()
+            self.sum = Sum(nin=2, k=[2.0, -1.0])
+            self.mux = Replicator(nout=2)
+            for blk in (self.lim, self.dz, self.abs, self.sign, self.slew):
+                self.connect(self.s.y, blk.u)
+            self.three = Constant(k=3.0)
+            self.shift = Add()
+            self.connect(self.s.y, self.shift.u1)
+            self.connect(self.three.y, self.shift.u2)
+            self.connect(self.shift.y, self.sqrt.u)
+            for blk in (self.mx, self.mn, self.prod, self.div):
+                self.connect(self.s.y, blk.u1)
+                self.connect(self.c.y, blk.u2)
+            self.connect(self.s.y, self.fb.u1)
+            self.connect(self.c.y, self.fb.u2)
+            self.connect(self.s.y, self.mux.u)
+            self.connect(self.mux.y, self.sum.u)
+
+    res = simulate(M(), 2.0)
+    u = 2.0 * np.sin(2 * np.pi * res.t)
+    # rows at events hold the left limit, located within 1e-10 s: deviations of |du/dt| 1e-10
+    assert np.max(np.abs(res["lim.y"] - np.clip(u, -1, 1))) < 1e-8
+    assert np.max(np.abs(res["dz.y"] - np.where(u > 1, u - 1, np.where(u < -0.5, u + 0.5, 0.0)))) < 1e-8
+    assert np.max(np.abs(res["abs.y"] - np.abs(u))) < 1e-8
+    away = np.abs(u) > 1e-6
+    assert np.all(res["sign.y"][away] == np.sign(u[away]))
+    assert np.max(np.abs(res["sqrt.y"] - np.sqrt(u + 3.0))) < 1e-8
+    assert np.max(np.abs(res["mx.y"] - np.maximum(u, 0.5))) < 1e-8
+    assert np.max(np.abs(res["mn.y"] - np.minimum(u, 0.5))) < 1e-8
+    assert np.max(np.abs(res["prod.y"] - 0.5 * u)) < 1e-8
+    assert np.max(np.abs(res["div.y"] - 2.0 * u)) < 1e-8
+    assert np.max(np.abs(res["fb.y"] - (u - 0.5))) < 1e-8
+    assert np.max(np.abs(res["sum.y"] - u)) < 1e-8
+    # slew rate: |der(y)| <= 3 while |du/dt| reaches 4 pi; within the limits y follows u (Td = 0.1 ms)
+    keep = np.diff(res.t) > 1e-6                      # skip the repeated rows at events
+    dy = (np.diff(res["slew.y"]) / np.maximum(np.diff(res.t), 1e-6))[keep]
+    assert np.max(np.abs(dy)) < 3.0 + 1e-6
+    assert np.max(np.abs(dy)) > 3.0 - 1e-6
+    # the kinks are events: |u| at zero, the limiter and dead-zone corners
+    assert len(res.events) >= 8

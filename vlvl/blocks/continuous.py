@@ -17,7 +17,7 @@ import math
 import casadi as ca
 import numpy as np
 
-from ..core import Binding, Boolean, Parameter, RealInput, RealOutput, Ref, Variable
+from ..core import Binding, BooleanInput, Parameter, RealInput, RealOutput, Variable
 from ..core.errors import ModelDefinitionError
 from .interfaces import (INIT_PID_TYPES, INIT_TYPES, MIMO, SISO, Block, check_choice,
                          sized_parameter, sized_variable)
@@ -33,12 +33,15 @@ def _init(comp, name="initType", choices=INIT_TYPES):
 
 
 class Integrator(SISO):
-    """Integral of the input: ``der(y) = k * u``.
+    """Integral of the input: ``der(y) = k * u``, with an optional reset.
 
     Ports
     -----
     u : RealInput
     y : RealOutput
+    reset : BooleanInput, only with ``use_reset=True``
+        At each rising edge ``y`` is reinitialized to ``set`` (``use_set=True``) or ``y_start``.
+    set : RealInput, only with ``use_reset=True`` and ``use_set=True``
     Parameters
     ----------
     k : 1
@@ -47,11 +50,22 @@ class Integrator(SISO):
         ``SteadyState`` gives ``der(y) = 0``; ``InitialState``/``InitialOutput`` give ``y = y_start``.
     y_start
         Initial or guess value of the output (= state).
+    use_reset, use_set : structural bool
     """
 
     k = Parameter(1.0, unit="1", description="Integrator gain")
     initType = Parameter("InitialState", structural=True, description="Type of initialization")
     y_start = Parameter(0.0, description="Initial or guess value of output (= state)")
+    use_reset = Parameter(False, structural=True, description="= true, if reset port enabled")
+    use_set = Parameter(False, structural=True, description="= true, if set port enabled and used as "
+                        "reinitialization value when reset")
+
+    def __init__(self, **kw):
+        super().__init__(**kw)
+        if self.parameter_value("use_reset"):
+            self.reset = BooleanInput(description="Reinitialize y at the rising edges of reset")
+            if self.parameter_value("use_set"):
+                self.set = RealInput(description="Value of y after a reset")
 
     def equations(self):
         init = _init(self)
@@ -60,6 +74,9 @@ class Integrator(SISO):
             self.initial_eq(self.der(self.y), 0.0)
         elif init in ("InitialState", "InitialOutput"):
             self.initial_eq(self.y, self.y_start)
+        if self.parameter_value("use_reset"):
+            target = self.set if self.parameter_value("use_set") else self.y_start
+            self.when(self.reset, self.reinit(self.y, target))
 
 
 class LimIntegrator(SISO):

@@ -7,7 +7,7 @@ from __future__ import annotations
 import casadi as ca
 
 from ..core import Boolean, BooleanInput, BooleanOutput, Parameter, RealInput, RealOutput, Variable
-from .interfaces import Block, BooleanSISO, SISO
+from .interfaces import Block, BooleanSISO
 
 
 class Not(BooleanSISO):

@@ -10,7 +10,7 @@ import math
 import casadi as ca
 import numpy as np
 
-from ..core import Boolean, BooleanOutput, Integer, Parameter, RealOutput, Variable
+from ..core import Integer, Parameter
 from ..core.errors import ModelDefinitionError
 from .interfaces import BooleanSO, MO, SO, SignalSource, check_choice, sized_parameter
 

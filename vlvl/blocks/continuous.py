@@ -326,8 +326,10 @@ class Limiter(SISO):
 
     uMax = Parameter(1.0, description="Upper limits of input signals")
     uMin = Parameter(None, description="Lower limits of input signals (default -uMax)")
-    strict = Parameter(False, structural=True, description="Kept for MSL compatibility (events are always exact)")
-    limitsAtInit = Parameter(True, structural=True, description="Kept for MSL compatibility")
+    strict = Parameter(False, structural=True, description="Accepted for MSL compatibility and ignored: "
+                       "the switches are always exact events")
+    limitsAtInit = Parameter(True, structural=True, description="Accepted for MSL compatibility and ignored: "
+                             "the limits also hold during initialization")
 
     def __init__(self, **kw):
         kw.setdefault("uMin", Binding(lambda: -self.uMax))
@@ -442,8 +444,10 @@ class LimPID(Block):
     xi_start = Parameter(0.0, description="Initial or guess value for integrator output (= integrator state)")
     xd_start = Parameter(0.0, description="Initial or guess value for state of derivative block")
     y_start = Parameter(0.0, description="Initial value of output")
-    strict = Parameter(False, structural=True, description="Kept for MSL compatibility")
-    limitsAtInit = Parameter(True, structural=True, description="Kept for MSL compatibility")
+    strict = Parameter(False, structural=True, description="Accepted for MSL compatibility and ignored "
+                       "(exact events)")
+    limitsAtInit = Parameter(True, structural=True, description="Accepted for MSL compatibility and ignored "
+                             "(the limiter also acts during initialization)")
 
     u_s = RealInput(description="Connector of setpoint input signal")
     u_m = RealInput(description="Connector of measurement input signal")

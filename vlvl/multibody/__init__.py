@@ -3,8 +3,15 @@ parts, joints, forces and sensors. Formulation and measurements: ``docs/multibod
 from .frames import Frame, Frame_a, Frame_b, Frame_resolve
 from .world import World
 from .parts import Body, BodyBox, BodyCylinder, BodyShape, CustomBody, Fixed, FixedRotation, FixedTranslation
-from .joints import FreeMotion, Prismatic, Revolute, Spherical, Universal
+from .joints import (CutJoint, FreeMotion, JointRRP, JointSSP, JointUSP, Prismatic, Revolute, Spherical,
+                     Universal, UniversalSpherical)
+from .forces import Damper, ForceAndTorque, Spring, SpringDamper, VectorConstant, WorldForce, WorldTorque
+from .sensors import (AbsoluteAngularVelocity, AbsolutePosition, AbsoluteQuaternion, AbsoluteVelocity,
+                      RelativeAngularVelocity, RelativePosition, RelativeVelocity)
 
 __all__ = ["Frame", "Frame_a", "Frame_b", "Frame_resolve", "World", "Body", "BodyBox", "BodyCylinder",
            "BodyShape", "CustomBody", "Fixed", "FixedRotation", "FixedTranslation", "FreeMotion",
-           "Prismatic", "Revolute", "Spherical", "Universal"]
+           "Prismatic", "Revolute", "Spherical", "Universal", "CutJoint", "JointRRP", "JointSSP", "JointUSP",
+           "UniversalSpherical", "Damper", "ForceAndTorque", "Spring", "SpringDamper", "VectorConstant",
+           "WorldForce", "WorldTorque", "AbsoluteAngularVelocity", "AbsolutePosition", "AbsoluteQuaternion",
+           "AbsoluteVelocity", "RelativeAngularVelocity", "RelativePosition", "RelativeVelocity"]

@@ -48,7 +48,7 @@ class Frame(Connector):
 
     domain = "MultiBody"
     r_0 = Potential(unit="m", shape=(3,), description="Position vector from world frame to the connector frame origin, resolved in world frame")
-    R = Potential(unit="1", shape=(3, 3), description="Transformation matrix from world frame to the connector frame")
+    R = Potential(unit="1", shape=(3, 3), start=np.eye(3), description="Transformation matrix from world frame to the connector frame")
     v_0 = Potential(unit="m/s", shape=(3,), description="Absolute velocity of the frame origin, resolved in world frame")
     w = Potential(unit="rad/s", shape=(3,), description="Absolute angular velocity of the frame, resolved in the frame")
     a_0 = Potential(unit="m/s2", shape=(3,), description="Absolute acceleration of the frame origin, resolved in world frame")
@@ -225,3 +225,48 @@ def transmit_forces(comp, frame_a, frame_b, p, R_rel):
     fa = -R_rel.T @ frame_b.f
     comp.eq(frame_a.f, fa)
     comp.eq(frame_a.t, -R_rel.T @ frame_b.t + ca.cross(vec(p), fa))
+
+
+# ------------------------------------------------------------ exact time derivatives (SX)
+def frame_rates(*frames):
+    """Symbols and their time derivatives for the given frames (for :func:`ddt`).
+
+    For each frame: ``r_0 -> v_0``, ``R -> -skew(w) R``, ``v_0 -> a_0``, ``w -> z``. Accelerations
+    are treated as the highest level (their derivatives are not available).
+    """
+    xs, xds = [], []
+    for f in frames:
+        R = f.R
+        xs += [f.r_0, ca.vec(R), f.v_0, f.w]
+        xds += [f.v_0, ca.vec(-skew(f.w) @ R), f.a_0, f.z]
+    return xs, xds
+
+
+def ddt(expr, frames=(), extra=()):
+    """Exact time derivative of an expression of frame quantities (and ``extra`` (symbol, rate) pairs).
+
+    Used by loop elements to write velocity and acceleration constraints and by components whose
+    frame orientation is an expression of other frames (e.g. a rod frame), without asking the
+    compile pipeline to differentiate anything.
+    """
+    xs, xds = frame_rates(*frames)
+    for s, sd in extra:
+        xs.append(s)
+        xds.append(sd)
+    X = ca.vertcat(*[ca.vec(x) for x in xs])
+    Xd = ca.vertcat(*[ca.vec(x) for x in xds])
+    shape = expr.shape
+    d = ca.jtimes(ca.vec(expr), X, Xd)
+    return ca.reshape(d, shape[0], shape[1])
+
+
+def vex(W):
+    """Vector of the skew-symmetric part of W: ``vex(skew(a)) = a``."""
+    return 0.5 * ca.vertcat(W[2, 1] - W[1, 2], W[0, 2] - W[2, 0], W[1, 0] - W[0, 1])
+
+
+def kinematics_of(r_0, R, frames=(), extra=()):
+    """Full kinematic record of a point ``r_0`` with orientation ``R`` given as expressions of frames."""
+    v_0 = ddt(r_0, frames, extra)
+    w = vex(-ddt(R, frames, extra) @ R.T)
+    return {"r_0": r_0, "R": R, "v_0": v_0, "w": w, "a_0": ddt(v_0, frames, extra), "z": ddt(w, frames, extra)}

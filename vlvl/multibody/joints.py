@@ -13,14 +13,14 @@ import numpy as np
 from ..core import Component, Parameter, Port, Start, Variable
 from ..mechanics import rotational as rot
 from ..mechanics import translational as tra
-from .frames import (Frame_a, Frame_b, Kin, axes_rotations, from_Q, planar_rotation, propagate,
-                     quaternion_rate_matrix, set_kinematics, to_Q_numeric, transmit_forces, vec)
+from .frames import (Frame_a, Frame_b, Kin, axes_rotations, ddt, from_Q, kinematics_of, planar_rotation,
+                     propagate, quaternion_rate_matrix, set_kinematics, to_Q_numeric, transmit_forces, vec, vex)
 
 ZERO3 = [0.0, 0.0, 0.0]
 
 
 def _unit(n):
-    return n / ca.norm_2(n)
+    return n / ca.sqrt(ca.dot(n, n) + 1e-24)
 
 
 class Revolute(Component):
@@ -37,6 +37,11 @@ class Revolute(Component):
         Axis of rotation resolved in frame_a (= same as in frame_b), normalized internally.
     useAxisFlange : bool (structural)
         Enable the axis and support flanges; otherwise the drive torque is zero.
+    dependent : bool (structural)
+        The coordinate is determined by a loop-closing element (UniversalSpherical, CutJoint) or an
+        assembly's analytic solution: ``w = der(phi)``, ``a = der(w)`` are then not written here
+        (the loop element writes the position, velocity and acceleration constraints instead), so
+        the coordinate is no state and the loop stays an index-1 DAE.
     Variables
     ---------
     phi : rad
@@ -49,6 +54,7 @@ class Revolute(Component):
     frame_b = Port(Frame_b)
     n = Parameter([0.0, 0.0, 1.0], unit="1", description="Axis of rotation resolved in frame_a")
     useAxisFlange = Parameter(False, structural=True, description="Enable axis flange")  # noqa: N815
+    dependent = Parameter(False, structural=True, description="Coordinate determined by a loop element")
     phi = Variable(0.0, unit="rad", description="Relative rotation angle from frame_a to frame_b")
     w = Variable(0.0, unit="rad/s", description="First derivative of angle phi (relative angular velocity)")
     a = Variable(0.0, unit="rad/s2", description="Second derivative of angle phi (relative angular acceleration)")
@@ -64,8 +70,9 @@ class Revolute(Component):
         n = _unit(self.n)
         R_rel = planar_rotation(n, self.phi)
         Z = ca.SX.zeros(3)
-        self.eq(self.w, self.der(self.phi))
-        self.eq(self.a, self.der(self.w))
+        if not self.dependent:
+            self.eq(self.w, self.der(self.phi))
+            self.eq(self.a, self.der(self.w))
         set_kinematics(self, self.frame_b, propagate(self.frame_a, Z, Z, Z, R_rel, n * self.w, n * self.a))
         transmit_forces(self, self.frame_a, self.frame_b, Z, R_rel)
         self.eq(self.tau, -ca.dot(n, self.frame_b.t))
@@ -89,6 +96,10 @@ class Prismatic(Component):
     ----------
     n : 1
         Axis of translation resolved in frame_a (= same as in frame_b), normalized internally.
+    s_offset : m
+        Offset: the distance between frame_a and frame_b is ``s + s_offset``.
+    dependent : bool (structural)
+        Coordinate determined by a loop element (see :class:`Revolute`).
     Variables
     ---------
     s : m
@@ -101,6 +112,8 @@ class Prismatic(Component):
     frame_b = Port(Frame_b)
     n = Parameter([1.0, 0.0, 0.0], unit="1", description="Axis of translation resolved in frame_a")
     useAxisFlange = Parameter(False, structural=True, description="Enable axis flange")  # noqa: N815
+    dependent = Parameter(False, structural=True, description="Coordinate determined by a loop element")
+    s_offset = Parameter(0.0, unit="m", description="Relative distance offset (distance between frame_a and frame_b = s_offset + s)")
     s = Variable(0.0, unit="m", description="Relative distance between frame_a and frame_b")
     v = Variable(0.0, unit="m/s", description="First derivative of s (relative velocity)")
     a = Variable(0.0, unit="m/s2", description="Second derivative of s (relative acceleration)")
@@ -116,9 +129,10 @@ class Prismatic(Component):
         n = _unit(self.n)
         I3 = ca.SX.eye(3)
         Z = ca.SX.zeros(3)
-        self.eq(self.v, self.der(self.s))
-        self.eq(self.a, self.der(self.v))
-        p = n * self.s
+        if not self.dependent:
+            self.eq(self.v, self.der(self.s))
+            self.eq(self.a, self.der(self.v))
+        p = n * (self.s + self.s_offset)
         set_kinematics(self, self.frame_b, propagate(self.frame_a, p, n * self.v, n * self.a, I3, Z, Z))
         transmit_forces(self, self.frame_a, self.frame_b, p, I3)
         self.eq(self.f, -ca.dot(n, self.frame_b.f))
@@ -286,3 +300,309 @@ class FreeMotion(Component):
         self.eq(self.frame_b.t, ca.SX.zeros(3))
         self.eq(self.frame_a.f, ca.SX.zeros(3))
         self.eq(self.frame_a.t, ca.SX.zeros(3))
+
+
+
+# ------------------------------------------------------------------------------ loops
+def _constraint_levels(comp, g, frames, description):
+    """Write ``g = 0``, ``der(g) = 0`` and ``der(der(g)) = 0`` with exact derivatives from the frames."""
+    gd = ddt(g, frames)
+    comp.eq(g, 0.0, description)
+    comp.eq(gd, 0.0, "d/dt " + description)
+    comp.eq(ddt(gd, frames), 0.0, "d2/dt2 " + description)
+
+
+class UniversalSpherical(Component):
+    """Universal joint at frame_a and spherical joint at frame_b connected by a massless rod
+    (MSL ``Joints.UniversalSpherical``).
+
+    The rod keeps the origins of frame_a and frame_b at the distance ``rodLength``. It is a
+    loop-closing element: it writes the position constraint together with its exact first and
+    second time derivatives (computed from the frames' velocities and accelerations), so one joint
+    coordinate of the loop must be marked ``dependent=True`` (it loses its derivative relations);
+    the loop is then an index-1 DAE whose constraint holds exactly, with no index reduction and no
+    stabilization. With ``constraint=False`` the enclosing assembly solves the loop analytically.
+
+    The rod transmits only the rod force ``f_rod`` (loads attached at frame_ia are not supported).
+    frame_ia is the rod frame at the origin of frame_a: rotated about ``n1_a`` (fixed in frame_a)
+    and about the second universal axis ``n1_a x rod`` so that ``rRod_ia`` points along the rod.
+
+    Ports
+    -----
+    frame_a, frame_b : Frame
+    frame_ia : Frame
+        Rod frame at the origin of frame_a (kinematics only).
+    Parameters
+    ----------
+    rRod_ia : m
+        Vector from frame_a to frame_b resolved in frame_ia (rod direction in the reference
+        configuration); its length is the default ``rodLength``.
+    n1_a : 1
+        Axis 1 of the universal joint, fixed and resolved in frame_a.
+    rodLength : m
+        Distance between the origins of frame_a and frame_b.
+    constraint : bool (structural)
+        Write the loop constraint (default); False inside analytic assemblies.
+    Variables
+    ---------
+    f_rod : N
+        Rod force, positive when the rod is pressed (it pushes frame_b away from frame_a).
+    rRod_0 : m
+        Position vector from frame_a to frame_b, resolved in world.
+    """
+
+    frame_a = Port(Frame_a)
+    frame_b = Port(Frame_b)
+    frame_ia = Port(Frame_a, "Coordinate system at the origin of frame_a fixed at the rod")
+    rRod_ia = Parameter([1.0, 0.0, 0.0], unit="m", description="Vector from origin of frame_a to origin of frame_b, resolved in frame_ia")  # noqa: N815
+    n1_a = Parameter([0.0, 0.0, 1.0], unit="1", description="Axis 1 of universal joint resolved in frame_a")
+    rodLength = Parameter(None, unit="m", description="Distance between the origins of frame_a and frame_b")  # noqa: N815
+    constraint = Parameter(True, structural=True, description="Write the loop constraint")
+    f_rod = Variable(0.0, unit="N", description="Constraint force in direction of the rod (positive, if rod is pressed)")
+    rRod_0 = Variable(unit="m", shape=(3,), description="Position vector from frame_a to frame_b resolved in world frame")  # noqa: N815
+
+    def __init__(self, **kw):
+        if kw.get("rodLength") is None:
+            kw["rodLength"] = float(np.linalg.norm(np.asarray(kw.get("rRod_ia", [1.0, 0.0, 0.0]), float)))
+        super().__init__(**kw)
+
+    def equations(self):
+        fa, fb = self.frame_a, self.frame_b
+        rod = fb.r_0 - fa.r_0
+        self.eq(self.rRod_0, rod)
+        if self.constraint:
+            _constraint_levels(self, ca.dot(rod, rod) - self.rodLength ** 2, (fa, fb), "rod length constraint")
+        e0 = rod / self.rodLength
+        # the pressed rod pushes frame_b along +e0 and frame_a along -e0 (flows: force on the joint)
+        self.eq(fb.f, -(fb.R @ (self.f_rod * e0)))
+        self.eq(fb.t, ca.SX.zeros(3))
+        self.eq(fa.f, fa.R @ (self.f_rod * e0))
+        self.eq(fa.t, ca.SX.zeros(3))
+        # rod frame: basis (rod, second universal axis, third) expressed in frame_ia and in world
+        e_rod_ia = _unit(self.rRod_ia)
+        e2_ia = _unit(ca.cross(self.n1_a, e_rod_ia))
+        B_ia = ca.horzcat(e_rod_ia, e2_ia, ca.cross(e_rod_ia, e2_ia))
+        e_rod_0 = rod / self.rodLength
+        e2_0 = _unit(ca.cross(fa.R.T @ self.n1_a, e_rod_0))
+        B_0 = ca.horzcat(e_rod_0, e2_0, ca.cross(e_rod_0, e2_0))
+        set_kinematics(self, self.frame_ia, kinematics_of(fa.r_0, B_ia @ B_0.T, (fa, fb)))
+
+
+def _closest_root(a, b, c, positive):
+    """Root of ``a s^2 + 2 b s + c = 0`` on the chosen branch."""
+    disc = ca.sqrt(b * b - a * c)
+    return (-b + disc) / a if positive else (-b - disc) / a
+
+
+class JointUSP(Component):
+    """Universal - spherical - prismatic aggregation with an analytic loop solution (MSL
+    ``Joints.Assemblies.JointUSP``): no constraint equations, no states.
+
+    frame_a -- universal (axis ``n1_a``) -- rod1 -- spherical at frame_im -- rod2 (``rRod2_ib``) --
+    frame_ib -- prismatic (axis ``n_b``, distance ``s + s_offset``) -- frame_b. Given the motion of
+    frame_a and frame_b, the prismatic coordinate follows from ``|r_im - r_a| = |rRod1_ia|`` in
+    closed form (quadratic; ``positiveBranch`` selects the assembly mode), and its velocity and
+    acceleration from exact derivatives of that expression.
+
+    Ports
+    -----
+    frame_a, frame_b, frame_ia, frame_im, frame_ib : Frame
+    Parameters
+    ----------
+    n1_a : 1
+        Axis 1 of the universal joint resolved in frame_a.
+    n_b : 1
+        Axis of the prismatic joint resolved in frame_b.
+    rRod1_ia : m
+        Vector from frame_a to the spherical joint, resolved in frame_ia.
+    rRod2_ib : m
+        Vector from frame_ib to the spherical joint, resolved in frame_ib (parallel to frame_b).
+    s_offset : m
+        Distance between the prismatic frames is ``s + s_offset``.
+    positiveBranch : bool (structural)
+        Root of the quadratic (MSL selects it at initialization from ``s_guess``; here it is given).
+    """
+
+    frame_a = Port(Frame_a)
+    frame_b = Port(Frame_b)
+    frame_ia = Port(Frame_a, "Coordinate system at origin of frame_a fixed at rod 1")
+    frame_im = Port(Frame_b, "Coordinate system at origin of the spherical joint fixed at rod 2")
+    frame_ib = Port(Frame_b, "Coordinate system at origin of frame_b fixed at rod 2")
+    n1_a = Parameter([0.0, 0.0, 1.0], unit="1", description="Axis 1 of universal joint resolved in frame_a")
+    n_b = Parameter([1.0, 0.0, 0.0], unit="1", description="Axis of prismatic joint fixed and resolved in frame_b")
+    rRod1_ia = Parameter([1.0, 0.0, 0.0], unit="m", description="Vector from origin of frame_a to spherical joint, resolved in frame_ia")  # noqa: N815
+    rRod2_ib = Parameter([-1.0, 0.0, 0.0], unit="m", description="Vector from origin of frame_ib to spherical joint, resolved in frame_ib")  # noqa: N815
+    s_offset = Parameter(0.0, unit="m", description="Relative distance offset of prismatic joint")
+    positiveBranch = Parameter(True, structural=True, description="Branch of the analytic solution")  # noqa: N815
+
+    def __init__(self, **kw):
+        super().__init__(**kw)
+        from ..blocks import Constant
+        self.prismatic = Prismatic(n=self.n_b, s_offset=self.s_offset, dependent=True)
+        self.rod1 = UniversalSpherical(n1_a=self.n1_a, rRod_ia=self.rRod1_ia, constraint=False,
+                                       rodLength=float(np.linalg.norm(np.asarray(self.parameter_value("rRod1_ia"), float))))
+        self.rod2 = _FixedTranslation(r=self.rRod2_ib)
+        self.relativePosition = _RelativePosition()
+        rr2 = np.asarray(self.parameter_value("rRod2_ib"), float)
+        self.position_b = [Constant(k=float(v)) for v in rr2]
+        self.connect(self.frame_b, self.prismatic.frame_a, self.relativePosition.frame_a)
+        self.connect(self.prismatic.frame_b, self.rod2.frame_a, self.frame_ib)
+        self.connect(self.rod2.frame_b, self.rod1.frame_b, self.frame_im)
+        self.connect(self.frame_a, self.rod1.frame_a, self.relativePosition.frame_b)
+        self.connect(self.rod1.frame_ia, self.frame_ia)
+
+    def equations(self):
+        fa, fb = self.frame_a, self.frame_b
+        n0 = fb.R.T @ _unit(self.n_b)
+        L = self.rod1.rodLength
+        # r_im = r_b + R_b'(rRod2_ib) + n0*(s + s_offset)
+        d = fb.r_0 + fb.R.T @ self.rRod2_ib - fa.r_0
+        s_tot = _closest_root(1.0, ca.dot(n0, d), ca.dot(d, d) - L ** 2, self.positiveBranch)
+        s = s_tot - self.s_offset
+        sd = ddt(s, (fa, fb))
+        pr = self.prismatic
+        self.eq(pr.s, s, "analytic loop solution")
+        self.eq(pr.v, sd)
+        self.eq(pr.a, ddt(sd, (fa, fb)))
+
+
+class JointRRP(Component):
+    """Planar revolute - revolute - prismatic aggregation with an analytic loop solution (MSL
+    ``Joints.Assemblies.JointRRP``): internally a :class:`JointUSP`; no constraints, no states.
+
+    Ports
+    -----
+    frame_a, frame_b, frame_ia, frame_im, frame_ib : Frame
+    Parameters
+    ----------
+    n_a : 1
+        Axes of the two revolute joints resolved in frame_a (parallel).
+    n_b : 1
+        Axis of the prismatic joint resolved in frame_b (orthogonal to n_a).
+    rRod1_ia, rRod2_ib : m
+        Rod vectors (see :class:`JointUSP`).
+    s_offset : m
+    positiveBranch : bool (structural)
+    """
+
+    frame_a = Port(Frame_a)
+    frame_b = Port(Frame_b)
+    frame_ia = Port(Frame_a, "Coordinate system at origin of frame_a fixed at connecting rod of revolute joints")
+    frame_im = Port(Frame_b, "Coordinate system at origin of revolute joint in the middle")
+    frame_ib = Port(Frame_b, "Coordinate system at origin of frame_b fixed at connecting rod of revolute and prismatic joint")
+    n_a = Parameter([0.0, 0.0, 1.0], unit="1", description="Axes of the two revolute joints resolved in frame_a")
+    n_b = Parameter([-1.0, 0.0, 0.0], unit="1", description="Axis of prismatic joint fixed and resolved in frame_b")
+    rRod1_ia = Parameter([1.0, 0.0, 0.0], unit="m", description="Vector from origin of frame_a to revolute joint in the middle, resolved in frame_ia")  # noqa: N815
+    rRod2_ib = Parameter([-1.0, 0.0, 0.0], unit="m", description="Vector from origin of frame_ib to revolute joint in the middle, resolved in frame_ib")  # noqa: N815
+    s_offset = Parameter(0.0, unit="m", description="Relative distance offset of prismatic joint")
+    positiveBranch = Parameter(False, structural=True, description="Branch of the analytic solution")  # noqa: N815
+
+    def __init__(self, **kw):
+        super().__init__(**kw)
+        self.jointUSP = JointUSP(n1_a=self.n_a, n_b=self.n_b, rRod1_ia=self.parameter_value("rRod1_ia"),
+                                 rRod2_ib=self.parameter_value("rRod2_ib"), s_offset=self.s_offset,
+                                 positiveBranch=self.positiveBranch)
+        self.connect(self.jointUSP.frame_a, self.frame_a)
+        self.connect(self.jointUSP.frame_b, self.frame_b)
+        self.connect(self.jointUSP.frame_ia, self.frame_ia)
+        self.connect(self.jointUSP.frame_im, self.frame_im)
+        self.connect(self.jointUSP.frame_ib, self.frame_ib)
+
+
+class JointSSP(Component):
+    """Spherical - spherical - prismatic aggregation with an analytic loop solution (MSL
+    ``Joints.Assemblies.JointSSP``): no constraints, no states.
+
+    frame_a -- spherical -- massless rod (``rod1Length``) -- spherical at frame_im -- rod2
+    (``rRod2_ib``) -- frame_ib -- prismatic (``n_b``, distance ``s + s_offset``) -- frame_b.
+
+    Ports
+    -----
+    frame_a, frame_b, frame_im, frame_ib : Frame
+    Parameters
+    ----------
+    rod1Length : m
+    n_b : 1
+    rRod2_ib : m
+    s_offset : m
+    positiveBranch : bool (structural)
+    """
+
+    frame_a = Port(Frame_a)
+    frame_b = Port(Frame_b)
+    frame_im = Port(Frame_b, "Coordinate system at the origin of spherical joint in the middle fixed at rod 2")
+    frame_ib = Port(Frame_b, "Coordinate system at origin of frame_b fixed at rod 2")
+    rod1Length = Parameter(None, unit="m", structural=True, description="Distance between the origins of the two spherical joints")  # noqa: N815
+    n_b = Parameter([0.0, 0.0, 1.0], unit="1", description="Axis of prismatic joint fixed and resolved in frame_b")
+    rRod2_ib = Parameter([1.0, 0.0, 0.0], unit="m", description="Vector from origin of frame_ib to spherical joint in the middle, resolved in frame_ib")  # noqa: N815
+    s_offset = Parameter(0.0, unit="m", description="Relative distance offset of prismatic joint")
+    positiveBranch = Parameter(True, structural=True, description="Branch of the analytic solution")  # noqa: N815
+
+    def __init__(self, **kw):
+        super().__init__(**kw)
+        self.prismatic = Prismatic(n=self.n_b, s_offset=self.s_offset, dependent=True)
+        self.rod1 = UniversalSpherical(rRod_ia=[float(self.rod1Length), 0.0, 0.0], constraint=False)
+        self.rod2 = _FixedTranslation(r=self.rRod2_ib)
+        self.connect(self.frame_b, self.prismatic.frame_a)
+        self.connect(self.prismatic.frame_b, self.rod2.frame_a, self.frame_ib)
+        self.connect(self.rod2.frame_b, self.rod1.frame_b, self.frame_im)
+        self.connect(self.frame_a, self.rod1.frame_a)
+
+    def equations(self):
+        fa, fb = self.frame_a, self.frame_b
+        n0 = fb.R.T @ _unit(self.n_b)
+        d = fb.r_0 + fb.R.T @ self.rRod2_ib - fa.r_0
+        s_tot = _closest_root(1.0, ca.dot(n0, d), ca.dot(d, d) - float(self.rod1Length) ** 2, self.positiveBranch)
+        s = s_tot - self.s_offset
+        sd = ddt(s, (fa, fb))
+        pr = self.prismatic
+        self.eq(pr.s, s, "analytic loop solution")
+        self.eq(pr.v, sd)
+        self.eq(pr.a, ddt(sd, (fa, fb)))
+
+
+class CutJoint(Component):
+    """General loop-closing cut: frame_b coincides with frame_a (six constraints).
+
+    Writes the position constraints (``r_b - r_a = 0`` and the skew part of ``R_b R_a'``), their
+    exact first and second time derivatives, and transmits the constraint force and torque
+    ``f_c``, ``t_c`` (resolved in frame_a). Six joint coordinates of the loop must be marked
+    ``dependent=True``; the loop is then an index-1 DAE with the constraints holding exactly.
+    Use it for spatial loops; a planar loop has only three independent constraints (use an
+    analytic assembly such as :class:`JointRRP` or a :class:`UniversalSpherical` rod instead).
+
+    Ports
+    -----
+    frame_a, frame_b : Frame
+    Variables
+    ---------
+    f_c : N
+        Constraint force on frame_a's side, resolved in frame_a.
+    t_c : N.m
+        Constraint torque on frame_a's side, resolved in frame_a.
+    """
+
+    frame_a = Port(Frame_a)
+    frame_b = Port(Frame_b)
+    f_c = Variable(unit="N", shape=(3,), description="Constraint force resolved in frame_a")
+    t_c = Variable(unit="N.m", shape=(3,), description="Constraint torque resolved in frame_a")
+
+    def equations(self):
+        fa, fb = self.frame_a, self.frame_b
+        R_rel = fb.R @ fa.R.T
+        _constraint_levels(self, fb.r_0 - fa.r_0, (fa, fb), "cut position")
+        _constraint_levels(self, vex(R_rel), (fa, fb), "cut orientation")
+        self.eq(fa.f, self.f_c)
+        self.eq(fa.t, self.t_c)
+        self.eq(fb.f, -(R_rel @ self.f_c))
+        self.eq(fb.t, -(R_rel @ self.t_c))
+
+
+def _FixedTranslation(**kw):  # noqa: N802 - local import to avoid a cycle parts -> joints
+    from .parts import FixedTranslation
+    return FixedTranslation(**kw)
+
+
+def _RelativePosition(**kw):  # noqa: N802
+    from .sensors import RelativePosition
+    return RelativePosition(**kw)

@@ -263,3 +263,13 @@ def test_math_and_nonlinear_blocks():
     assert np.max(np.abs(dy)) > 3.0 - 1e-6
     # the kinks are events: |u| at zero, the limiter and dead-zone corners
     assert len(res.events) >= 8
+
+
+def test_vector_parameters_are_tunable_without_rebuild():
+    model = vl.compile(Driven(Constant(k=1.0), tf=TransferFunction(b=[2.0], a=[0.5, 1.0], initType="InitialState")))
+    res = model.simulate(t_end=1.0, dt_out=0.01)
+    assert np.max(np.abs(res["tf.y"] - 2.0 * (1 - np.exp(-res.t / 0.5)))) < 1e-7
+    before = dict(model.build_counts)
+    res = model.simulate(t_end=1.0, dt_out=0.01, params={"tf.a[1]": 0.25, "tf.b[1]": 3.0})
+    assert np.max(np.abs(res["tf.y"] - 3.0 * (1 - np.exp(-res.t / 0.25)))) < 1e-7
+    assert model.build_counts == before

@@ -171,16 +171,22 @@ class Rotator(Component):
 
 
 def polar_angle(x1, x2):
-    """``atan2(x2, x1)`` written so that its jump at the negative real axis (+pi -> -pi) is an
-    exact event: the branch is chosen by the relation ``x2 >= 0`` (symbolic use only)."""
-    a = ca.atan2(ca.fabs(x2), x1)
-    return ca.if_else(x2 >= 0, a, -a)
+    """``atan2(x2, x1)`` in (-pi, pi], as MSL's ``ToPolar`` (no event at the jump from +pi to -pi,
+    like Modelica's ``atan2``: an output, not something to integrate across).
+
+    Numerical conventions: on the branch cut the principal value +pi is returned also when
+    round-off makes ``x2`` slightly negative (``x2`` is shifted by 1e-12*|x|, an angle bias of
+    1e-12 rad); the 1e-150 shift keeps the derivative finite at the origin.
+    """
+    r = ca.sqrt(x1 ** 2 + x2 ** 2 + 1e-300)
+    return ca.atan2(x2 + 1e-12 * r, x1 + 1e-150)
 
 
 class ToPolar(Component):
     """Block: space phasor ``u[2]`` -> polar ``y = (length, angle)``, angle in (-pi, pi].
 
-    The wrap of the angle at +-pi is an exact event (no smoothing), as in the MSL result.
+    The angle jumps from +pi to -pi without an event, as Modelica's ``atan2`` (MSL's block does the
+    same); use it as an output, not as the input of a dynamic block.
 
     Ports
     -----
@@ -193,7 +199,8 @@ class ToPolar(Component):
     y = RealOutput(shape=2, description="Length and angle")
 
     def equations(self):
-        self.eq(self.y[0], ca.sqrt(self.u[0] ** 2 + self.u[1] ** 2))
+        # a tiny floor keeps the Jacobian finite at u = 0 (value error below 1e-150)
+        self.eq(self.y[0], ca.sqrt(self.u[0] ** 2 + self.u[1] ** 2 + 1e-300))
         self.eq(self.y[1], polar_angle(self.u[0], self.u[1]))
 
 

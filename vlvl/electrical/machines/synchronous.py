@@ -33,7 +33,7 @@ import casadi as ca
 from ...core import Component, Parameter, Port, Variable
 from ...mechanics.rotational import Flange
 from ..multiphase import Plug
-from .spacephasors import rotate, to_space_phasor
+from .spacephasors import from_space_phasor, rotate, to_space_phasor
 
 
 @dataclass
@@ -235,11 +235,6 @@ class SM_PermanentMagnet(Component):  # noqa: N801 - MSL name
         rs = self.Rs * (1 + alpha * (self.TsOperational - self.TsRef))
         self.eq(self.lossPowerStatorWinding, rs * ca.sumsqr(i_s))
         self.eq(self.powerStator, ca.dot(vs, i_s))
-        # space phasors after the stator resistance
-        v_sp, v0 = to_space_phasor(vs - rs * i_s, m)
-        i_sp, i0 = to_space_phasor(i_s, m)
-        self.eq(self.i_0_s, i0)
-        self.eq(v0, self.Lszero * self.der(self.i_0_s))
         # rotor position and speed
         if self.useSupport:
             phi_stator = self.support.phi
@@ -251,7 +246,20 @@ class SM_PermanentMagnet(Component):  # noqa: N801 - MSL name
         self.eq(self.wMechanical, self.der(self.phiMechanical))
         gamma = self.p * self.phiMechanical
         w_el = self.p * self.wMechanical
-        # core losses: conductance on the space phasor voltage, bypassing the air gap
+        # stray inductance and air gap in the rotor frame: the inner voltage space phasor
+        ie = self._psi_pm() / self.Lmd
+        i_d, i_q = self.idq_sr[0], self.idq_sr[1]
+        psi_d = self.Lmd * (i_d + ie)
+        psi_q = self.Lmq * i_q
+        did, diq = self.der(i_d), self.der(i_q)
+        v_r = ca.vertcat(self.Lssigma * (did - w_el * i_q) + self.Lmd * did - w_el * psi_q,
+                         self.Lssigma * (diq + w_el * i_d) + self.Lmq * diq + w_el * psi_d)
+        v_sp = rotate(v_r, -gamma)                  # stator frame
+        v0 = self.Lszero * self.der(self.i_0_s)     # zero sequence
+        # currents: zero sequence and space phasor of the phase currents; the core loss current
+        # (conductance on v_sp) bypasses the air gap; air gap current in the rotor frame
+        i_sp, i0 = to_space_phasor(i_s, m)
+        self.eq(self.i_0_s, i0)
         if self.useStatorCore:
             gc = self.statorCore_PRef / self.statorCore_VRef ** 2 / m
             i_core = gc * v_sp
@@ -259,16 +267,9 @@ class SM_PermanentMagnet(Component):  # noqa: N801 - MSL name
             self.eq(self.idq_ss, i_sp - i_core)
         else:
             self.eq(self.idq_ss, i_sp)
-        self.eq(rotate(self.idq_ss, gamma), self.idq_sr)
-        # stray inductance and air gap in the rotor frame
-        ie = self._psi_pm() / self.Lmd
-        i_d, i_q = self.idq_sr[0], self.idq_sr[1]
-        psi_d = self.Lmd * (i_d + ie)
-        psi_q = self.Lmq * i_q
-        v_r = rotate(v_sp, gamma)
-        did, diq = self.der(i_d), self.der(i_q)
-        self.eq(v_r[0], self.Lssigma * (did - w_el * i_q) + self.Lmd * did - w_el * psi_q)
-        self.eq(v_r[1], self.Lssigma * (diq + w_el * i_d) + self.Lmq * diq + w_el * psi_d)
+        self.eq(self.idq_sr, rotate(self.idq_ss, gamma))
+        # phase voltages, explicit in vs (so they leave the implicit DAE where possible)
+        self.eq(vs, rs * i_s + from_space_phasor(v_sp, v0, m))
         self.eq(self.tauElectrical, m / 2 * self.p * (i_q * psi_d - i_d * psi_q))
         # loss torques on the rotor (reaction on the stator)
         w = self.wMechanical

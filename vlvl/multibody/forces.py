@@ -9,22 +9,25 @@ from .frames import Frame_a, Frame_b, Frame_resolve
 
 
 class VectorConstant(Component):
-    """Constant vector signal ``y = k`` (a 3-vector source for the force and torque inputs).
+    """Constant vector signal ``y = k`` (a source for the force, torque and CustomBody inputs).
 
     Ports
     -----
-    y : RealOutput (3)
+    y : RealOutput (len(k))
     Parameters
     ----------
-    k : 1
-        Constant output value.
+    k : 1 (structural)
+        Constant output value (a list; its length sets the output size).
     """
 
-    y = RealOutput(shape=(3,), description="Constant output vector")
-    k = Parameter([0.0, 0.0, 0.0], description="Constant output value")
+    k = Parameter([0.0, 0.0, 0.0], structural=True, description="Constant output value")
+
+    def __init__(self, **kw):
+        super().__init__(**kw)
+        self.y = RealOutput(shape=(len(self.k),), description="Constant output vector")
 
     def equations(self):
-        self.eq(self.y, self.k)
+        self.eq(self.y, ca.DM([float(v) for v in self.k]))
 
 
 class LineForceBase(Component):

@@ -1,0 +1,120 @@
+"""The CasADi functions an FMU is generated from, for one state selection of a compiled model.
+
+All functions take dense column vectors and return dense outputs (Jacobians column-major), so
+the C wrapper can treat every buffer as a plain array.
+
+``x``: continuous states, ``z``: implicit algebraic unknowns left after causalization (``zrem``),
+``p``: parameters, ``d``: [discrete variables, relations, when-pre conditions], ``u``: input
+vector of the model layout (``[ta, tb, c0..c5 per Real input, discrete input values]``),
+``t``: time.
+
+=============  ====================================  ==========================================
+name           inputs                                outputs
+=============  ====================================  ==========================================
+vlvl_deriv     x, z, p, d, u, t                      xdot
+vlvl_res       x, z, p, d, u, t                      res (implicit algebraic residuals)
+vlvl_jacx      x, z, p, d, u, t                      d xdot/dx, d xdot/dz, d res/dx, d res/dz
+vlvl_jacall    x, z, p, d, u, t                      dF/dx, dF/dz, dF/dv, d res/dv  (F = [xdot; y])
+vlvl_wfull     x, z, p, d, u, t                      w (every unknown at every derivative level)
+vlvl_ind       w, p, d, u, t                         g (relation indicators)
+vlvl_event     w, p, d, u, t                         dv, cond, fire, w_new (event update)
+vlvl_out       w, p, d, u, t                         y (every recorded variable)
+=============  ====================================  ==========================================
+
+``v`` is the vector of the Real input values (the ``c0`` entries of ``u``).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import casadi as ca
+import numpy as np
+
+
+def _vcat(xs):
+    return ca.vertcat(*xs) if len(xs) else ca.SX(0, 1)
+
+
+def _dense(e):
+    return ca.densify(e)
+
+
+@dataclass
+class FmuFunctions:
+    functions: list           # ca.Function, in the order of the table above
+    states: list              # indices into w
+    zrem: list
+    elim: list
+    real_input_u: list        # index in u of c0 of each Real input
+    sp_x: np.ndarray          # structural dependency of F = [xdot; y] on x (bool, nF x nx), z eliminated
+    sp_v: np.ndarray          # ... on the Real input values (nF x nv)
+    n_u: int
+
+
+def build_functions(model, dummies) -> FmuFunctions:
+    L = model.layout
+    info = model.partition_info(dummies)
+    states, zrem, elim = list(info["states"]), list(info["zrem"]), list(info["elim"])
+    x = _vcat([L.w[j] for j in states])
+    z = _vcat([L.w[j] for j in zrem])
+    P, D, U, t = L.P, L.D, L.U, L.t
+    xdot = info["xdot"] if states else ca.SX(0, 1)
+    res = info["res"]
+    w_elim = info["reconstruct"](x, z, P, D, U, t) if elim else ca.SX(0, 1)
+    wl = [ca.SX(0.0)] * len(L.w)
+    for k, j in enumerate(states):
+        wl[j] = x[k]
+    for k, j in enumerate(zrem):
+        wl[j] = z[k]
+    for k, j in enumerate(elim):
+        wl[j] = w_elim[k]
+    wfull = _vcat(wl)
+    args = [x, z, P, D, U, t]
+    names = ["x", "z", "p", "d", "u", "t"]
+    W = L.W
+    wargs = [W, P, D, U, t]
+    wnames = ["w", "p", "d", "u", "t"]
+    y_w = model.f_out(W, P, D, U, t)
+    y = ca.substitute(y_w, W, wfull) if W.numel() else y_w
+    F = ca.vertcat(xdot, y)
+    real_u = [idx for (_n, vt, idx, _b) in L.inputs if vt == "real"]
+    v = _vcat([L.uin[i] for i in real_u])
+
+    def jac(a, b):
+        if a.numel() == 0 or b.numel() == 0:
+            return ca.SX(a.numel(), b.numel())
+        return ca.jacobian(a, b)
+
+    fns = [
+        ca.Function("vlvl_deriv", args, [_dense(xdot)], names, ["xdot"]),
+        ca.Function("vlvl_res", args, [_dense(res)], names, ["res"]),
+        ca.Function("vlvl_jacx", args, [_dense(jac(xdot, x)), _dense(jac(xdot, z)), _dense(jac(res, x)),
+                                        _dense(jac(res, z))], names, ["fx", "fz", "rx", "rz"]),
+        ca.Function("vlvl_jacall", args, [_dense(jac(F, x)), _dense(jac(F, z)), _dense(jac(F, v)),
+                                          _dense(jac(res, v))], names, ["Fx", "Fz", "Fv", "Rv"]),
+        ca.Function("vlvl_wfull", args, [_dense(wfull)], names, ["w"]),
+        ca.Function("vlvl_ind", wargs, [_dense(model.f_ind(*wargs))], wnames, ["g"]),
+        ca.Function("vlvl_event", wargs, [_dense(e) for e in model.f_event(*wargs)], wnames,
+                    ["dv", "cond", "fire", "w_new"]),
+        ca.Function("vlvl_out", wargs, [_dense(y_w)], wnames, ["y"]),
+    ]
+    for f in fns:
+        if f.has_free():
+            raise RuntimeError(f"FMU export: function {f.name()} has free symbols {f.get_free()}")
+    # structural dependencies of F on x and v with the implicit unknowns eliminated
+    nF = F.numel()
+
+    def spy(e):
+        return np.array(ca.DM(e.sparsity(), 1).full(), dtype=bool).reshape(e.shape) if e.numel() else \
+            np.zeros(e.shape, dtype=bool)
+
+    Fx, Fz, Fv = spy(jac(F, x)), spy(jac(F, z)), spy(jac(F, v))
+    Rx, Rv = spy(jac(res, x)), spy(jac(res, v))
+    if len(zrem):
+        zx = np.ones((len(zrem), len(zrem)), dtype=int) @ Rx.astype(int) > 0
+        zv = np.ones((len(zrem), len(zrem)), dtype=int) @ Rv.astype(int) > 0
+        Fx = Fx | ((Fz.astype(int) @ zx.astype(int)) > 0)
+        Fv = Fv | ((Fz.astype(int) @ zv.astype(int)) > 0)
+    Fx = Fx.reshape(nF, len(states))
+    Fv = Fv.reshape(nF, len(real_u))
+    return FmuFunctions(fns, states, zrem, elim, real_u, Fx, Fv, int(U.numel()))

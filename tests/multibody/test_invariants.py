@@ -60,11 +60,11 @@ class UndampedDoublePendulum(vl.Component):
 class TumblingBody(vl.Component):
     """Torque-free asymmetric body spinning near its intermediate axis (no gravity)."""
 
-    def __init__(self, **kw):
+    def __init__(self, mode="ode", **kw):
         super().__init__(**kw)
         self.world = World(g=0.0)
         self.body = Body(m=2.0, r_CM=[0.0, 0.0, 0.0], I_11=1.0, I_22=2.0, I_33=3.0, free=True,
-                         w_0_start=[1e-3, 2.0, 1e-3], angles_start=[0.1, 0.2, 0.3])
+                         w_0_start=[1e-3, 2.0, 1e-3], angles_start=[0.1, 0.2, 0.3], quaternions=mode)
 
 
 class FreeBodyTwoPendula(vl.Component):
@@ -156,7 +156,7 @@ def test_energy_free_body_with_two_pendula():
     root, model, res = _run(FreeBodyTwoPendula, 10.0)
     assert _rel_drift(energy(res, root)) < 1e-6
     Q = res["freeMotion.Q"]
-    assert np.max(np.abs(np.sum(Q ** 2, axis=1) - 1.0)) < 1e-8
+    assert np.max(np.abs(np.sum(Q ** 2, axis=1) - 1.0)) < 1e-6
 
 
 def test_energy_and_cut_constraint_of_spatial_loop():
@@ -169,15 +169,21 @@ def test_energy_and_cut_constraint_of_spatial_loop():
     assert max(np.max(np.abs(Rb[k] @ Ra[k].T - np.eye(3))) for k in range(len(res.t))) < 1e-8
 
 
-def test_dzhanibekov_angular_momentum_and_quaternion_norm():
-    root, model, res = _run(TumblingBody, 10.0)
+@pytest.mark.parametrize("mode, qtol", [("ode", 1e-6), ("constraint", 1e-8)])
+def test_dzhanibekov_angular_momentum_and_quaternion_norm(mode, qtol):
+    root = TumblingBody(mode=mode)
+    model = vlvl.compile(root)
+    res = model.simulate(t_end=10.0, dt_out=0.01, **TOL)
+    assert model.reduced.index_reduced == (mode == "constraint")
     I = np.diag([1.0, 2.0, 3.0])
     R, w = res["body.frame_a.R"], res["body.w_a"]
     H = np.array([R[k].T @ I @ w[k] for k in range(len(res.t))])
     assert np.max(np.linalg.norm(H - H[0], axis=1)) / np.linalg.norm(H[0]) < 1e-6
     assert np.min(w[:, 1]) < -1.5 and np.max(w[:, 1]) > 1.5     # it tumbles (flips about the intermediate axis)
     Q = res["body.Q"]
-    assert np.max(np.abs(np.sum(Q ** 2, axis=1) - 1.0)) < 1e-8
+    # "ode": |Q| is an invariant up to the integration error (stabilized), R is orthogonal by construction
+    assert np.max(np.abs(np.sum(Q ** 2, axis=1) - 1.0)) < qtol
+    assert max(np.max(np.abs(R[k] @ R[k].T - np.eye(3))) for k in range(len(res.t))) < (1e-12 if mode == "ode" else 1e-7)
     assert _rel_drift(energy(res, root, g=0.0)) < 1e-6
 
 

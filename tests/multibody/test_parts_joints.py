@@ -100,7 +100,7 @@ def test_spherical_body_below_joint_swings_like_pendulum():
     _, rs = run(root)
     _, rp = run(pend)
     assert np.max(np.abs(rs["body.frame_a.r_0"] - rp["body.frame_a.r_0"])) < 1e-7
-    assert np.max(np.abs(np.sum(rs["joint.Q"] ** 2, axis=1) - 1)) < 1e-8
+    assert np.max(np.abs(np.sum(rs["joint.Q"] ** 2, axis=1) - 1)) < 1e-6
 
 
 def test_free_body_with_world_force_balancing_gravity_stays_and_sensors():

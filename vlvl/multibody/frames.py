@@ -270,3 +270,31 @@ def kinematics_of(r_0, R, frames=(), extra=()):
     v_0 = ddt(r_0, frames, extra)
     w = vex(-ddt(R, frames, extra) @ R.T)
     return {"r_0": r_0, "R": R, "v_0": v_0, "w": w, "a_0": ddt(v_0, frames, extra), "z": ddt(w, frames, extra)}
+
+
+QUATERNION_MODES = ("ode", "constraint")
+QUATERNION_GAIN = 1.0   # 1/s, norm stabilization of the "ode" mode
+
+
+def quaternion_kinematics(comp, Q, w, mode="ode"):
+    """Write the kinematic equations of a quaternion state ``Q`` (Q[4] real) with body rate ``w``
+    (resolved in the rotated frame) and return the transformation matrix to use.
+
+    ``mode="ode"`` (default): ``der(Q) = 1/2 G(Q)' w + k (1 - Q'Q) Q``, four ODE states, index 1.
+    ``|Q|`` is an exact invariant of the unstabilized equation (``G(Q) Q = 0``); the small gain
+    ``k`` pulls the integration error of the norm back to 1, and the returned matrix is
+    ``from_Q(Q) / |Q|^2``, orthogonal for any ``Q``, so a norm error never distorts the orientation.
+    ``mode="constraint"``: ``w = 2 G(Q) der(Q)`` with ``Q'Q = 1`` kept exactly by index reduction
+    (dummy derivatives, one quaternion element becomes a dummy and is re-selected dynamically).
+    """
+    if mode == "ode":
+        nq = ca.dot(Q, Q)
+        comp.eq(comp.der(Q), 0.5 * quaternion_rate_matrix(Q).T @ w + QUATERNION_GAIN * (1.0 - nq) * Q,
+                "quaternion kinematics")
+        q, q4 = Q[0:3], Q[3]
+        return ((2 * q4 ** 2 - nq) * ca.SX.eye(3) + 2 * (q @ q.T) - 2 * q4 * skew(q)) / nq
+    if mode == "constraint":
+        comp.eq(w, 2 * quaternion_rate_matrix(Q) @ comp.der(Q), "quaternion kinematics")
+        comp.eq(ca.dot(Q, Q), 1.0, "quaternion constraint")
+        return from_Q(Q)
+    raise ValueError(f"quaternion mode must be one of {QUATERNION_MODES}, got {mode!r}")

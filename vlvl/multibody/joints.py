@@ -14,7 +14,7 @@ from ..core import Component, Parameter, Port, Start, Variable
 from ..mechanics import rotational as rot
 from ..mechanics import translational as tra
 from .frames import (Frame_a, Frame_b, Kin, axes_rotations, ddt, from_Q, kinematics_of, planar_rotation,
-                     propagate, quaternion_rate_matrix, set_kinematics, to_Q_numeric, transmit_forces, vec, vex)
+                     propagate, quaternion_kinematics, quaternion_rate_matrix, set_kinematics, to_Q_numeric, transmit_forces, vec, vex)
 
 ZERO3 = [0.0, 0.0, 0.0]
 
@@ -199,8 +199,7 @@ class Spherical(Component):
     """Spherical joint with relative-orientation states (MSL ``Joints.Spherical`` with
     ``enforceStates=true, useQuaternions=true``).
 
-    States: the quaternion ``Q`` of frame_b relative to frame_a (Q[4] real part, constraint
-    ``Q'Q = 1`` kept exactly by index reduction) and ``w_rel`` (relative angular velocity resolved in
+    States: the quaternion ``Q`` of frame_b relative to frame_a (Q[4] real part, see ``quaternions``) and ``w_rel`` (relative angular velocity resolved in
     frame_b). The joint transmits no torque.
 
     Ports
@@ -212,6 +211,8 @@ class Spherical(Component):
         Initial relative orientation as three rotation angles in ``sequence_start`` (default 1,2,3).
     w_rel_a_start : rad/s (structural)
         Initial relative angular velocity resolved in frame_a.
+    quaternions : {"ode", "constraint"} (structural)
+        Quaternion formulation, see :func:`~vlvl.multibody.frames.quaternion_kinematics`.
     Variables
     ---------
     Q : 1
@@ -223,6 +224,7 @@ class Spherical(Component):
     angles_start = Parameter(ZERO3, structural=True, description="Initial relative rotation angles")
     sequence_start = Parameter((1, 2, 3), structural=True, description="Sequence of angles_start")
     w_rel_a_start = Parameter(ZERO3, structural=True, description="Initial relative angular velocity in frame_a")
+    quaternions = Parameter("ode", structural=True, description="Quaternion formulation: 'ode' or 'constraint'")
     Q = Variable(unit="1", shape=(4,), description="Quaternion of frame_b relative to frame_a")
     w_rel = Variable(unit="rad/s", shape=(3,), description="Relative angular velocity resolved in frame_b")
     z_rel = Variable(unit="rad/s2", shape=(3,), description="Relative angular acceleration resolved in frame_b")
@@ -236,10 +238,8 @@ class Spherical(Component):
     def equations(self):
         Q = self.Q
         Z = ca.SX.zeros(3)
-        self.eq(self.w_rel, 2 * quaternion_rate_matrix(Q) @ self.der(Q))
-        self.eq(ca.dot(Q, Q), 1.0, "quaternion constraint")
+        R_rel = quaternion_kinematics(self, Q, self.w_rel, self.quaternions)
         self.eq(self.z_rel, self.der(self.w_rel))
-        R_rel = from_Q(Q)
         set_kinematics(self, self.frame_b, propagate(self.frame_a, Z, Z, Z, R_rel, self.w_rel, self.z_rel))
         self.eq(self.frame_b.t, Z)
         transmit_forces(self, self.frame_a, self.frame_b, Z, R_rel)
@@ -250,7 +250,7 @@ class FreeMotion(Component):
 
     States: ``r_rel_a`` and ``v_rel_a`` (position and velocity of frame_b relative to frame_a,
     resolved in frame_a; the velocity is the derivative of the frame_a components), the relative
-    quaternion ``Q`` (Q[4] real part; ``Q'Q = 1`` kept by index reduction) and ``w_rel_b`` (relative
+    quaternion ``Q`` (Q[4] real part; see ``quaternions``) and ``w_rel_b`` (relative
     angular velocity resolved in frame_b). It transmits no force or torque.
 
     Ports
@@ -262,6 +262,8 @@ class FreeMotion(Component):
     angles_start : rad (structural), sequence_start
     w_rel_a_start : rad/s (structural)
         Initial relative angular velocity resolved in frame_a.
+    quaternions : {"ode", "constraint"} (structural)
+        Quaternion formulation, see :func:`~vlvl.multibody.frames.quaternion_kinematics`.
     """
 
     frame_a = Port(Frame_a)
@@ -271,6 +273,7 @@ class FreeMotion(Component):
     angles_start = Parameter(ZERO3, structural=True)
     sequence_start = Parameter((1, 2, 3), structural=True)
     w_rel_a_start = Parameter(ZERO3, structural=True)
+    quaternions = Parameter("ode", structural=True, description="Quaternion formulation: 'ode' or 'constraint'")
     r_rel_a = Variable(unit="m", shape=(3,), description="Position of frame_b relative to frame_a, in frame_a")
     v_rel_a = Variable(unit="m/s", shape=(3,), description="der(r_rel_a)")
     a_rel_a = Variable(unit="m/s2", shape=(3,), description="der(v_rel_a)")
@@ -290,10 +293,8 @@ class FreeMotion(Component):
         Q = self.Q
         self.eq(self.v_rel_a, self.der(self.r_rel_a))
         self.eq(self.a_rel_a, self.der(self.v_rel_a))
-        self.eq(self.w_rel_b, 2 * quaternion_rate_matrix(Q) @ self.der(Q))
-        self.eq(ca.dot(Q, Q), 1.0, "quaternion constraint")
+        R_rel = quaternion_kinematics(self, Q, self.w_rel_b, self.quaternions)
         self.eq(self.z_rel_b, self.der(self.w_rel_b))
-        R_rel = from_Q(Q)
         set_kinematics(self, self.frame_b, propagate(self.frame_a, self.r_rel_a, self.v_rel_a, self.a_rel_a,
                                                      R_rel, self.w_rel_b, self.z_rel_b))
         self.eq(self.frame_b.f, ca.SX.zeros(3))

@@ -9,7 +9,7 @@ import numpy as np
 
 from ..core import Component, Outer, Parameter, Port, RealInput, Start, Variable
 from .frames import (Frame_a, Frame_b, axes_rotations, fixed_kinematics, from_nxy, from_Q,
-                     planar_rotation, propagate, quaternion_rate_matrix, set_kinematics, to_Q_numeric,
+                     planar_rotation, propagate, quaternion_kinematics, quaternion_rate_matrix, set_kinematics, to_Q_numeric,
                      to_Q_smooth, transmit_forces, vec)
 from .world import World
 
@@ -107,8 +107,8 @@ class Body(Component):
 
     The body is attached to frame_a. By default its motion is defined by what frame_a is connected to
     (a joint); with ``free=True`` it is a root of the kinematic tree and carries its own states:
-    ``r_0``, ``v_0``, the quaternion ``Q`` (Q[4] real part, with the constraint ``Q'Q = 1`` kept by
-    index reduction, no drift) and ``w_a``. ``r_0_start``, ``v_0_start``, ``angles_start``
+    ``r_0``, ``v_0``, the quaternion ``Q`` (Q[4] real part; formulation ``quaternions``, see
+    :func:`~vlvl.multibody.frames.quaternion_kinematics`) and ``w_a``. ``r_0_start``, ``v_0_start``, ``angles_start``
     (sequence ``sequence_start``) and ``w_0_start`` (resolved in world) set its initial state.
 
     Ports
@@ -154,6 +154,7 @@ class Body(Component):
     angles_start = Parameter(ZERO3, structural=True, description="Initial orientation angles (free body)")
     sequence_start = Parameter((1, 2, 3), structural=True, description="Axis sequence of angles_start")
     w_0_start = Parameter(ZERO3, structural=True, description="Initial angular velocity resolved in world")
+    quaternions = Parameter("ode", structural=True, description="Quaternion formulation of a free body: 'ode' or 'constraint'")
 
     r_0 = Variable(unit="m", shape=(3,), description="Position vector from origin of world frame to origin of frame_a")
     v_0 = Variable(unit="m/s", shape=(3,), description="Absolute velocity of frame_a, resolved in world frame")
@@ -187,13 +188,12 @@ class Body(Component):
             Q = self.Q
             self.eq(self.v_0, self.der(self.r_0))
             self.eq(self.a_0, self.der(self.v_0))
-            self.eq(self.w_a, 2 * quaternion_rate_matrix(Q) @ self.der(Q))
-            self.eq(ca.dot(Q, Q), 1.0, "quaternion constraint")
+            R = quaternion_kinematics(self, Q, self.w_a, self.quaternions)
             self.eq(self.z_a, self.der(self.w_a))
             self.eq(fa.r_0, self.r_0)
             self.eq(fa.v_0, self.v_0)
             self.eq(fa.a_0, self.a_0)
-            self.eq(fa.R, from_Q(Q))
+            self.eq(fa.R, R)
             self.eq(fa.w, self.w_a)
             self.eq(fa.z, self.z_a)
         else:

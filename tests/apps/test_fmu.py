@@ -1,0 +1,317 @@
+"""FMI 2.0 export: validity, agreement with Model.simulate, parameters, robustness of the C wrapper."""
+from __future__ import annotations
+
+import re
+import shutil
+import zipfile
+
+import numpy as np
+import pytest
+
+import vlvl as vl
+from vlvl.apps.fmu import export_fmu
+from vlvl.apps.scenarios import build_model
+from vlvl.mechanics.translational import Fixed, Force, Mass, Spring
+
+fmpy = pytest.importorskip("fmpy")
+from fmpy import extract, read_model_description, simulate_fmu  # noqa: E402
+from fmpy.fmi2 import FMU2Model, FMU2Slave  # noqa: E402
+from fmpy.validation import validate_fmu  # noqa: E402
+
+pytestmark = pytest.mark.skipif(shutil.which("gcc") is None and shutil.which("cc") is None,
+                                reason="needs a C compiler")
+
+RUNS = {"bouncing-mass": (3.0, ["h", "v"]), "oscillator": (5.0, ["mass.s", "mass.v"])}
+TOL = 1e-8   # relative tolerance given to the FMU integrators (CS: embedded TR-BDF2, ME: fmpy's CVODE)
+
+
+class Driven(vl.Component):
+    """Mass on a spring driven by a force input; position as an output."""
+
+    f = vl.RealInput(unit="N", description="Driving force")
+    pos = vl.RealOutput(unit="m", description="Mass position")
+
+    def __init__(self, **kw):
+        super().__init__(**kw)
+        self.fixed = Fixed()
+        self.spring = Spring(c=10.0)
+        self.mass = Mass(m=2.0, s=vl.Start(0.0, fixed=True), v=vl.Start(0.0, fixed=True))
+        self.force = Force()
+        self.connect(self.fixed.flange, self.spring.flange_a)
+        self.connect(self.spring.flange_b, self.mass.flange_a)
+        self.connect(self.force.flange, self.mass.flange_b)
+        self.connect(self.f, self.force.f)
+
+    def equations(self):
+        self.eq(self.pos, self.mass.s)
+
+
+class Implicit(vl.Component):
+    """x' = -k z with z^3 + z = x: an implicit algebraic unknown left to Newton."""
+
+    x = vl.Variable(1.0, fixed=True)
+    z = vl.Variable(0.5)
+    k = vl.Parameter(2.0)
+
+    def equations(self):
+        self.eq(self.der(self.x), -self.k * self.z)
+        self.eq(self.z ** 3 + self.z, self.x)
+
+
+@pytest.fixture(scope="module")
+def models():
+    return {name: vl.compile(build_model(name)) for name in RUNS}
+
+
+@pytest.fixture(scope="module")
+def fmus(models, tmp_path_factory):
+    d = tmp_path_factory.mktemp("fmu")
+    out = {}
+    for name, m in models.items():
+        for kind in ("me", "cs"):
+            out[name, kind] = export_fmu(m, d / f"{name}_{kind}.fmu", kind=kind, stop_time=RUNS[name][0])
+    return out
+
+
+def _grid_rows(r):
+    """Indices of the result rows that are not event rows (fmpy records both limits at events)."""
+    t = r["time"]
+    return np.r_[np.diff(t) > 0, True] & np.r_[True, np.diff(t) > 0]
+
+
+def _max_rel(r, res, names):
+    keep = _grid_rows(r)
+    errs = {}
+    for n in names:
+        ref = np.interp(r["time"][keep], res.t, res[n])
+        errs[n] = float(np.max(np.abs(r[n][keep] - ref)) / np.max(np.abs(ref)))
+    return errs
+
+
+@pytest.mark.parametrize("kind", ["me", "cs"])
+@pytest.mark.parametrize("name", list(RUNS))
+def test_fmu_is_valid(fmus, name, kind):
+    path = fmus[name, kind]
+    assert validate_fmu(path) == []
+    with zipfile.ZipFile(path) as zf:
+        files = set(zf.namelist())
+    md = read_model_description(path)
+    ident = (md.coSimulation or md.modelExchange).modelIdentifier
+    assert f"binaries/linux64/{ident}.so" in files
+    for f in ("sources/vlvl_fmu.c", "sources/vlvl_model.c", "sources/vlvl_model.h", "sources/model_data.h",
+              "sources/fmi2Functions.h", "sources/fmi2FunctionTypes.h", "sources/fmi2TypesPlatform.h"):
+        assert f in files
+
+
+@pytest.mark.parametrize("kind", ["cs", "me"])
+@pytest.mark.parametrize("name", list(RUNS))
+def test_fmu_reproduces_simulate(models, fmus, name, kind):
+    t_end, names = RUNS[name]
+    res = models[name].simulate(t_end, 0.01, event_rows=False)
+    r = simulate_fmu(fmus[name, kind], stop_time=t_end, output_interval=0.01, output=names,
+                     relative_tolerance=TOL)
+    errs = _max_rel(r, res, names)
+    assert max(errs.values()) < 1e-4, errs
+
+
+@pytest.mark.parametrize("kind,tol", [("cs", 1e-6), ("me", 1e-6)])
+def test_bouncing_mass_event_times(models, fmus, kind, tol):
+    res = models["bouncing-mass"].simulate(3.0, 0.01)
+    ref = np.array([e[0] for e in res.events])
+    log = []
+    simulate_fmu(fmus["bouncing-mass", kind], stop_time=3.0, output_interval=0.01, relative_tolerance=TOL,
+                 debug_logging=True, logger=lambda *a: log.append(a[-1].decode()))
+    fired = np.array([float(re.search(r"t = ([-0-9.eE+]+)", m).group(1)) for m in log if "fires" in m])
+    assert len(ref) >= 5 and len(fired) == len(ref)
+    assert np.max(np.abs(fired - ref)) < tol
+
+
+@pytest.mark.parametrize("kind", ["cs", "me"])
+def test_parameters_and_starts_through_start_values(models, fmus, kind):
+    m = models["oscillator"]
+    params = {"spring.c": 80.0, "mass.m": 0.5}
+    res = m.simulate(5.0, 0.01, params=params, event_rows=False)
+    base = m.simulate(5.0, 0.01, event_rows=False)
+    r = simulate_fmu(fmus["oscillator", kind], stop_time=5.0, output_interval=0.01, output=["mass.s"],
+                     relative_tolerance=TOL, start_values=params)
+    assert _max_rel(r, res, ["mass.s"])["mass.s"] < 1e-4
+    assert _max_rel(r, base, ["mass.s"])["mass.s"] > 0.1      # the parameter really changed the result
+    mb = models["bouncing-mass"]
+    res = mb.simulate(3.0, 0.01, params={"e": 0.9}, start={"h": 1.5}, event_rows=False)
+    r = simulate_fmu(fmus["bouncing-mass", kind], stop_time=3.0, output_interval=0.01, output=["h", "v"],
+                     relative_tolerance=TOL, start_values={"e": 0.9, "h": 1.5})
+    assert max(_max_rel(r, res, ["h", "v"]).values()) < 1e-4
+
+
+@pytest.mark.parametrize("kind", ["cs", "me"])
+def test_two_runs_identical(fmus, kind):
+    a = simulate_fmu(fmus["bouncing-mass", kind], stop_time=3.0, output_interval=0.01, output=["h", "v"])
+    b = simulate_fmu(fmus["bouncing-mass", kind], stop_time=3.0, output_interval=0.01, output=["h", "v"])
+    assert np.array_equal(a["h"], b["h"]) and np.array_equal(a["v"], b["v"])
+
+
+def _slave(path, tmp_path, guid=None, cls=FMU2Slave, name="inst"):
+    md = read_model_description(path)
+    d = extract(path, unzipdir=tmp_path / ("x_" + name))
+    ident = (md.coSimulation or md.modelExchange).modelIdentifier
+    return md, cls(guid=guid or md.guid, unzipDirectory=d, modelIdentifier=ident, instanceName=name)
+
+
+def _callbacks(log):
+    """FMI callbacks collecting the log messages (fmpy's default callbacks share one logger proxy)."""
+    from fmpy import calloc, free
+    from fmpy.fmi2 import (fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE, fmi2CallbackFunctions,
+                           fmi2CallbackLoggerTYPE)
+    from fmpy.logging import addLoggerProxy
+    cb = fmi2CallbackFunctions()
+    cb.logger = fmi2CallbackLoggerTYPE(lambda env, name, status, cat, msg: log.append((status, msg.decode())))
+    cb.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
+    cb.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
+    addLoggerProxy(fmpy.fmi2.byref(cb))
+    return cb
+
+
+def test_wrong_guid_is_an_error(fmus, tmp_path):
+    log = []
+    cb = _callbacks(log)
+    md, fmu = _slave(fmus["oscillator", "cs"], tmp_path, guid="{00000000-0000-0000-0000-000000000000}")
+    with pytest.raises(Exception):
+        fmu.instantiate(callbacks=cb, loggingOn=True)
+    assert any("wrong GUID" in m for _s, m in log)
+    fmu2 = _slave(fmus["oscillator", "cs"], tmp_path, name="other")[1]
+    fmu2.instantiate(callbacks=cb)          # the right GUID works
+    fmu2.freeInstance()
+
+
+@pytest.fixture(scope="module")
+def driven(tmp_path_factory):
+    m = vl.compile(Driven())
+    d = tmp_path_factory.mktemp("driven")
+    return m, {k: export_fmu(m, d / f"driven_{k}.fmu", kind=k, stop_time=2.0) for k in ("cs", "me")}
+
+
+@pytest.mark.parametrize("kind", ["cs", "me"])
+def test_input_model(driven, kind):
+    m, paths = driven
+    assert validate_fmu(paths[kind]) == []
+    inp = np.array([(0.0, 1.0), (2.0, 1.0)], dtype=[("time", float), ("f", float)])
+    r = simulate_fmu(paths[kind], stop_time=2.0, output_interval=0.01, input=inp, relative_tolerance=TOL)
+    res = m.simulate(2.0, 0.01, inputs={"f": 1.0}, event_rows=False)
+    assert _max_rel(r, res, ["pos"])["pos"] < 1e-4
+
+
+def test_nan_input_is_an_error(driven, tmp_path):
+    _m, paths = driven
+    md, fmu = _slave(paths["cs"], tmp_path)
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    log = []
+    cb = _callbacks(log)
+    fmu.instantiate(callbacks=cb)
+    fmu.setupExperiment(startTime=0.0)
+    fmu.enterInitializationMode()
+    fmu.exitInitializationMode()
+    fmu.doStep(0.0, 0.1)
+    with pytest.raises(Exception):
+        fmu.setReal([vr["f"]], [float("nan")])
+    assert any("not finite" in m for _s, m in log)
+    fmu.freeInstance()
+
+
+def test_instances_are_independent_and_reusable(driven, tmp_path):
+    _m, paths = driven
+    finals = []
+    cb = _callbacks([])
+    for cycle in range(3):     # fmpy unloads the library in freeInstance: new objects per cycle
+        md, a = _slave(paths["cs"], tmp_path, name=f"a{cycle}")
+        _md, b = _slave(paths["cs"], tmp_path, name=f"b{cycle}")
+        vr = {v.name: v.valueReference for v in md.modelVariables}
+        a.instantiate(callbacks=cb)
+        b.instantiate(callbacks=cb)
+        for fmu, force in ((a, 1.0), (b, -2.0)):
+            fmu.setupExperiment(startTime=0.0)
+            fmu.enterInitializationMode()
+            fmu.exitInitializationMode()
+            fmu.setReal([vr["f"]], [force])
+        t = 0.0
+        for _ in range(20):
+            a.doStep(t, 0.05)
+            b.doStep(t, 0.05)
+            t += 0.05
+        pa, pb = a.getReal([vr["pos"]])[0], b.getReal([vr["pos"]])[0]
+        assert pa == pytest.approx(-0.5 * pb, rel=1e-5)   # linear model, forces 1 and -2 (adaptive steps differ)
+        a.reset()          # reset and run again must give the same
+        a.setupExperiment(startTime=0.0)
+        a.enterInitializationMode()
+        a.exitInitializationMode()
+        a.setReal([vr["f"]], [1.0])
+        t = 0.0
+        for _ in range(20):
+            a.doStep(t, 0.05)
+            t += 0.05
+        assert a.getReal([vr["pos"]])[0] == pa
+        finals.append(pa)
+        a.terminate()
+        b.terminate()
+        a.freeInstance()
+        b.freeInstance()
+    assert finals[0] == finals[1] == finals[2]
+
+
+def test_directional_derivative_matches_finite_differences(driven, tmp_path):
+    _m, paths = driven
+    md, fmu = _slave(paths["me"], tmp_path, cls=FMU2Model)
+    assert md.modelExchange.providesDirectionalDerivative
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    cb = _callbacks([])
+    fmu.instantiate(callbacks=cb)
+    fmu.setupExperiment(startTime=0.0)
+    fmu.enterInitializationMode()
+    fmu.exitInitializationMode()
+    fmu.newDiscreteStates()
+    fmu.enterContinuousTimeMode()
+    x = np.array([0.3, -0.7])
+    fmu.setContinuousStates(x.ctypes.data_as(fmpy.fmi2.POINTER(fmpy.fmi2.fmi2Real)), 2)
+    fmu.setReal([vr["f"]], [0.4])
+    der_vrs = [d.variable.valueReference for d in md.derivatives]
+    state_vrs = [d.variable.derivative.valueReference for d in md.derivatives]
+    unknowns = der_vrs + [vr["pos"]]
+    for known in state_vrs + [vr["f"]]:
+        dd = fmu.getDirectionalDerivative(unknowns, [known], [1.0])
+        base = np.array(fmu.getReal(unknowns))
+        h = 1e-6
+        if known in state_vrs:
+            k = state_vrs.index(known)
+            xp = x.copy()
+            xp[k] += h
+            fmu.setContinuousStates(xp.ctypes.data_as(fmpy.fmi2.POINTER(fmpy.fmi2.fmi2Real)), 2)
+            pert = np.array(fmu.getReal(unknowns))
+            fmu.setContinuousStates(x.ctypes.data_as(fmpy.fmi2.POINTER(fmpy.fmi2.fmi2Real)), 2)
+        else:
+            fmu.setReal([known], [0.4 + h])
+            pert = np.array(fmu.getReal(unknowns))
+            fmu.setReal([known], [0.4])
+        assert np.allclose(dd, (pert - base) / h, atol=1e-5)
+    fmu.terminate()
+    fmu.freeInstance()
+
+
+@pytest.mark.parametrize("kind", ["cs", "me"])
+def test_implicit_algebraic_unknowns(tmp_path, kind):
+    m = vl.compile(Implicit())
+    assert m.partition_info(m.default_dummies)["zrem"]
+    path = export_fmu(m, tmp_path / f"implicit_{kind}.fmu", kind=kind, stop_time=2.0)
+    assert validate_fmu(path) == []
+    res = m.simulate(2.0, 0.01, event_rows=False)
+    r = simulate_fmu(path, stop_time=2.0, output_interval=0.01, output=["x", "z"], relative_tolerance=TOL)
+    assert max(_max_rel(r, res, ["x", "z"]).values()) < 1e-4
+    r2 = simulate_fmu(path, stop_time=2.0, output_interval=0.01, output=["x", "z"], relative_tolerance=TOL,
+                      start_values={"k": 1.0, "x": 2.0})
+    res2 = m.simulate(2.0, 0.01, params={"k": 1.0}, start={"x": 2.0}, event_rows=False)
+    assert max(_max_rel(r2, res2, ["x", "z"]).values()) < 1e-4
+
+
+def test_unsupported_requests_are_errors(models, tmp_path):
+    with pytest.raises(vl.VlvlError, match="FMI version"):
+        export_fmu(models["oscillator"], tmp_path / "x.fmu", fmi_version="3.0")
+    with pytest.raises(vl.VlvlError, match="kind"):
+        export_fmu(models["oscillator"], tmp_path / "x.fmu", kind="xx")

@@ -315,3 +315,102 @@ def test_unsupported_requests_are_errors(models, tmp_path):
         export_fmu(models["oscillator"], tmp_path / "x.fmu", fmi_version="3.0")
     with pytest.raises(vl.VlvlError, match="kind"):
         export_fmu(models["oscillator"], tmp_path / "x.fmu", kind="xx")
+
+
+class Timed(vl.Component):
+    """A relation on time alone (a time event) and a counter with reinit (state events)."""
+
+    t1 = vl.Parameter(0.37, unit="s")
+    x = vl.Variable(0.0, fixed=True)
+    n = vl.Integer(0)
+
+    def equations(self):
+        import casadi as ca
+        self.eq(self.der(self.x), ca.if_else(self.time >= self.t1, 2.0, 1.0))
+        self.when(self.x > 1.0, self.assign(self.n, self.pre(self.n) + 1), self.reinit(self.x, 0.0))
+
+
+@pytest.mark.parametrize("kind", ["cs", "me"])
+def test_time_events_and_discrete_variables(tmp_path, kind):
+    m = vl.compile(Timed())
+    assert m.relation_time_only.any()
+    path = export_fmu(m, tmp_path / f"timed_{kind}.fmu", kind=kind, stop_time=3.0)
+    assert validate_fmu(path) == []
+    res = m.simulate(3.0, 0.01, event_rows=False)
+    log = []
+    r = simulate_fmu(path, stop_time=3.0, output_interval=0.01, output=["x", "n"], relative_tolerance=TOL,
+                     debug_logging=True, logger=lambda *a: log.append(a[-1].decode()))
+    keep = _grid_rows(r)
+    assert np.max(np.abs(r["x"][keep] - np.interp(r["time"][keep], res.t, res["x"]))) < 1e-6
+    assert np.array_equal(r["n"][keep], np.interp(r["time"][keep], res.t, res["n"]))
+    assert r["n"][-1] == 5
+    if kind == "me":     # the time event is announced with nextEventTime and hit exactly
+        assert any(re.search(r"event at t = 0\.37 ", m_) for m_ in log)
+
+
+_DRIVER = r"""
+#include <dlfcn.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include "fmi2Functions.h"
+static void logger(fmi2ComponentEnvironment e, fmi2String n, fmi2Status s, fmi2String c, fmi2String m, ...) {
+    (void)e; (void)n; (void)s; (void)c; (void)m;
+}
+#define SYM(T, name) T *name = (T *)dlsym(h, #name)
+int main(int argc, char **argv) {
+    void *h = dlopen(argv[1], RTLD_NOW);
+    const char *guid = argv[2];
+    int cycles = atoi(argv[3]), me = atoi(argv[4]), k, j, bad = 0;
+    fmi2ValueReference xs = (fmi2ValueReference)atoi(argv[5]), xd = (fmi2ValueReference)atoi(argv[6]);
+    fmi2CallbackFunctions cb = {logger, calloc, free, NULL, NULL};
+    SYM(fmi2InstantiateTYPE, fmi2Instantiate); SYM(fmi2FreeInstanceTYPE, fmi2FreeInstance);
+    SYM(fmi2SetupExperimentTYPE, fmi2SetupExperiment); SYM(fmi2ResetTYPE, fmi2Reset);
+    SYM(fmi2EnterInitializationModeTYPE, fmi2EnterInitializationMode);
+    SYM(fmi2ExitInitializationModeTYPE, fmi2ExitInitializationMode);
+    SYM(fmi2DoStepTYPE, fmi2DoStep); SYM(fmi2GetRealTYPE, fmi2GetReal); SYM(fmi2SetRealTYPE, fmi2SetReal);
+    SYM(fmi2GetDirectionalDerivativeTYPE, fmi2GetDirectionalDerivative);
+    fmi2Type type = me ? fmi2ModelExchange : fmi2CoSimulation;
+    if (fmi2Instantiate("x", type, "{bad}", NULL, &cb, 0, 1)) bad++;
+    if (fmi2Instantiate("x", type, guid, "http://host/x", &cb, 0, 1)) bad++;
+    for (k = 0; k < cycles; k++) {
+        fmi2Component a = fmi2Instantiate("a", type, guid, "file:///tmp", &cb, 0, k == 0);
+        fmi2Component b = fmi2Instantiate("b", type, guid, NULL, &cb, 0, 0);
+        double v, one = 1.0, nan = NAN;
+        if (!a || !b) return 3;
+        fmi2SetupExperiment(a, 0, 0, 0.0, 1, 1.0); fmi2EnterInitializationMode(a); fmi2ExitInitializationMode(a);
+        if (!me) for (j = 0; j < 10; j++) fmi2DoStep(a, 0.1 * j, 0.1, 1);
+        fmi2GetReal(a, &xs, 1, &v);
+        fmi2GetDirectionalDerivative(a, &xd, 1, &xs, 1, &one, &v);
+        if (fmi2SetReal(a, &xs, 1, &nan) != fmi2Error) bad++;
+        fmi2Reset(b); fmi2SetupExperiment(b, 0, 0, 0.0, 1, 1.0);
+        fmi2EnterInitializationMode(b); fmi2ExitInitializationMode(b);
+        if (!me) fmi2DoStep(b, 0.0, 0.5, 1);
+        fmi2FreeInstance(a); fmi2FreeInstance(b);
+    }
+    dlclose(h);
+    return bad;
+}
+"""
+
+
+@pytest.mark.skipif(shutil.which("valgrind") is None or shutil.which("gcc") is None, reason="needs valgrind and gcc")
+@pytest.mark.parametrize("kind", ["cs", "me"])
+def test_no_leaks_under_valgrind(fmus, tmp_path, kind):
+    """1000 instantiate/initialize/step/free cycles of two instances, wrong GUID and resource location."""
+    import subprocess
+    from vlvl.apps.fmu.build import C_DIR
+    path = fmus["bouncing-mass", kind]
+    md = read_model_description(path)
+    d = extract(path, unzipdir=tmp_path / "fmu")
+    ident = (md.coSimulation or md.modelExchange).modelIdentifier
+    (tmp_path / "driver.c").write_text(_DRIVER)
+    subprocess.run(["gcc", "-O1", f"-I{C_DIR}", str(tmp_path / "driver.c"), "-o", str(tmp_path / "driver"), "-ldl",
+                    "-lm"], check=True)
+    der = md.derivatives[0].variable
+    proc = subprocess.run(["valgrind", "--leak-check=full", "--error-exitcode=9", str(tmp_path / "driver"),
+                           f"{d}/binaries/linux64/{ident}.so", md.guid, "1000", "1" if kind == "me" else "0",
+                           str(der.derivative.valueReference), str(der.valueReference)],
+                          capture_output=True, text=True, timeout=600)
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    assert "All heap blocks were freed" in proc.stderr

@@ -769,8 +769,14 @@ fmi2Status fmi2GetReal(fmi2Component comp, const fmi2ValueReference vr[], size_t
     if (c->dirty && !before_init(c)) {
         fmi2Status s = compute(c);
         if (s == fmi2Error) return s;
-    } else if (c->dirty && c->state == ST_INIT) {
-        compute(c);   /* provisional values from the start values */
+    } else if (c->dirty) {
+        /* before initialization: provisional values from the start values (a failure is not fatal) */
+        State st = c->state;
+        if (compute(c) != fmi2OK) {
+            c->state = st;
+            c->dirty = 1;
+            logmsg(c, fmi2Warning, "logStatusWarning", "fmi2GetReal: values before initialization are provisional");
+        }
     }
     for (k = 0; k < n; k++) {
         int i;

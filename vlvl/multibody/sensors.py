@@ -151,9 +151,9 @@ class RelativePosition(Component):
 
 
 class RelativeVelocity(_Relative):
-    """Relative velocity ``v_rel`` = der(r_b - r_a), resolved in ``resolveInFrame`` (the derivative is
-    taken in world coordinates before resolving, as MSL does for ``resolveInFrame = world``; for
-    frame_a it is the derivative of the frame_a components, as in MSL).
+    """Relative velocity of frame_b's origin with respect to frame_a's origin (MSL semantics): the
+    derivative of ``r_rel`` is taken in frame_a, ``v_rel_a = der(R_a (r_b - r_a))``, and the result is
+    resolved in ``resolveInFrame``.
 
     Ports
     -----
@@ -166,15 +166,9 @@ class RelativeVelocity(_Relative):
 
     def equations(self):
         fa, fb = self.frame_a, self.frame_b
-        dr0 = fb.r_0 - fa.r_0
-        dv0 = fb.v_0 - fa.v_0
-        if self.resolveInFrame == "world":
-            v = dv0
-        else:
-            f = fa if self.resolveInFrame == "frame_a" else fb
-            # d/dt (R r) = R v - w x (R r)
-            v = f.R @ dv0 - ca.cross(f.w, f.R @ dr0)
-        self.eq(self.v_rel, v)
+        dr_a = fa.R @ (fb.r_0 - fa.r_0)
+        v_rel_a = fa.R @ (fb.v_0 - fa.v_0) - ca.cross(fa.w, dr_a)   # d/dt (R_a r) = R_a v - w_a x (R_a r)
+        self.eq(self.v_rel, self._out(fa.R.T @ v_rel_a))
         _no_load(self, fa, fb)
 
 

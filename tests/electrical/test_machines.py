@@ -215,3 +215,21 @@ def test_no_load_voltage_amplitude_at_nominal_speed():
     gamma = DATA.p * W_NOMINAL * res.t
     assert np.allclose(v1, math.sqrt(2) * DATA.VsOpenCircuit * np.cos(gamma + np.pi / 2), atol=1e-6)
     assert np.max(np.abs(res["smpm.is[1]"])) == 0.0
+
+
+class HousingOnSupport(CurrentFedAtSpeed):
+    """The same rig with the machine housing attached through ``support`` to a fixed flange."""
+
+    def __init__(self, **kw):
+        from vlvl.mechanics.rotational import Fixed
+        super().__init__(machine=SM_PermanentMagnet(**DATA.parameters(), useSupport=True), **kw)
+        self.housing = Fixed()
+        self.connect(self.smpm.support, self.housing.flange)
+
+
+def test_support_carries_the_reaction_torque():
+    res = vl.compile(HousingOnSupport()).simulate(t_end=0.01, dt_out=1e-4)
+    expected = 1.5 * DATA.p * DATA.psi_pm * 100.0
+    assert np.allclose(res["smpm.tauElectrical"], expected, rtol=1e-6)
+    assert np.allclose(res["smpm.support.tau"], expected, rtol=1e-6)   # cut torque at the support (MSL: airGap.support.tau = tauElectrical)
+    assert np.allclose(res["smpm.tauShaft"], expected, rtol=1e-6)

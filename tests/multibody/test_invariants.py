@@ -203,3 +203,41 @@ def test_fourbar_variants_agree(name):
     ref = vlvl.compile(_runner.load_example(ROOT / "examples/msl/Modelica.Mechanics.MultiBody.Examples.Loops.Fourbar2.py")
                        .build()).simulate(t_end=2.0, dt_out=0.01, **TOL) if name != "Fourbar2" else res
     assert np.max(np.abs(res["j1.phi"] - ref["j1.phi"])) < 1e-5
+
+
+class CrankSlider(vl.Component):
+    """Crank (revolute + box) driving a slider through a JointRRP assembly (analytic loop solution)."""
+
+    def __init__(self, **kw):
+        super().__init__(**kw)
+        from vlvl.multibody import Fixed, JointRRP
+        self.world = World()
+        self.crank = Revolute(n=[0.0, 0.0, 1.0], phi=vl.Start(0.3, fixed=True), w=vl.Start(20.0, fixed=True))
+        self.arm = BodyBox(r=[0.2, 0.0, 0.0], width=0.04)
+        self.rail = Fixed(r=[1.2, 0.0, 0.0])
+        self.jointRRP = JointRRP(rRod1_ia=[0.6, 0.0, 0.0], rRod2_ib=[0.0, 0.0, 0.0])
+        self.slider = Body(m=1.0, r_CM=[0.0, 0.0, 0.0])
+        self.pin = Body(m=0.5, r_CM=[0.0, 0.0, 0.0])
+        self.connect(self.world.frame_b, self.crank.frame_a)
+        self.connect(self.crank.frame_b, self.arm.frame_a)
+        self.connect(self.arm.frame_b, self.jointRRP.frame_a)
+        self.connect(self.rail.frame_b, self.jointRRP.frame_b)
+        self.connect(self.jointRRP.frame_ib, self.slider.frame_a)
+        self.connect(self.jointRRP.frame_im, self.pin.frame_a)
+
+
+def test_energy_and_geometry_of_analytic_crank_slider():
+    root, model, res = _run(CrankSlider, 5.0)
+    assert [model.reduced.unknowns[j].name for j in model.reduced.states()] == ["crank.phi", "crank.w"]
+    assert _rel_drift(energy(res, root)) < 1e-6
+    assert np.max(res["crank.phi"]) > 2 * np.pi          # the crank turns round
+    rod = res["jointRRP.frame_im.r_0"] - res["jointRRP.frame_a.r_0"]
+    assert np.max(np.abs(np.linalg.norm(rod, axis=1) - 0.6)) < 1e-12
+    assert np.max(np.abs(res["jointRRP.frame_ib.r_0"][:, 1])) < 1e-12      # the slider stays on its rail
+
+
+def test_energy_of_fourbar2():
+    mod = _runner.load_example(ROOT / "examples/msl/Modelica.Mechanics.MultiBody.Examples.Loops.Fourbar2.py")
+    root = mod.build()
+    res = vlvl.compile(root).simulate(t_end=5.0, dt_out=0.01, **TOL)
+    assert _rel_drift(energy(res, root)) < 1e-6

@@ -195,3 +195,25 @@ def test_fixed_rotation_frame():
     # the prismatic axis x of the rotated frame is world y: free fall along it
     assert np.max(np.abs(res["joint.s"] + 0.5 * G * res.t ** 2)) < 1e-9
     assert np.allclose(res["body.frame_a.r_0"][:, 0], 1.0, atol=1e-12)
+
+
+def test_prismatic_axis_flange_with_translational_spring():
+    from vlvl.mechanics.translational import Spring as TSpring
+
+    class SpringMass(vl.Component):
+        def __init__(self, **kw):
+            super().__init__(**kw)
+            self.world = World()
+            self.slide = Prismatic(n=[0.0, 1.0, 0.0], useAxisFlange=True, s=vl.Start(0.0, fixed=True),
+                                   v=vl.Start(0.0, fixed=True))
+            self.body = Body(m=2.0, r_CM=[0.0, 0.0, 0.0])
+            self.spring = TSpring(c=50.0)
+            self.connect(self.world.frame_b, self.slide.frame_a)
+            self.connect(self.slide.frame_b, self.body.frame_a)
+            self.connect(self.slide.support, self.spring.flange_a)
+            self.connect(self.spring.flange_b, self.slide.axis)
+
+    _, res = run(SpringMass(), t_end=2.0)
+    omega = math.sqrt(50.0 / 2.0)
+    s_eq = -2.0 * G / 50.0
+    assert np.max(np.abs(res["slide.s"] - s_eq * (1 - np.cos(omega * res.t)))) < 1e-7

@@ -79,7 +79,7 @@ class DiodeBridge2mPulse(MultiPhaseComponent):
     LossPower : W
         Total loss power of the diodes.
     vDC : V
-        DC voltage dc_p.v - dc_n.v. iDC : A DC current (= -dc_n.i... into dc_p from outside, MSL's ``iDC = -dc_p.i``).
+        DC voltage ``dc_p.v - dc_n.v``. iDC : A DC current delivered at dc_p (``-dc_p.i``).
     """
 
     partial = False

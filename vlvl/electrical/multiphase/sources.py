@@ -6,8 +6,8 @@ import math
 import casadi as ca
 import numpy as np
 
-from ...core import Port, RealInput
-from .interfaces import MultiPhaseComponent, OnePort, Plug
+from ...core import Parameter, Port, RealInput
+from .interfaces import MultiPhaseComponent, OnePort, Plug, vector
 
 
 def symmetric_orientation(m: int) -> np.ndarray:
@@ -97,8 +97,6 @@ class SineVoltage(OnePort):
         m = int(kw.get("m", 3))
         phase = kw.pop("phase", -symmetric_orientation(m))
         super().__init__(**kw)
-        from .interfaces import vector
-        from ...core import Parameter
         self.phase = Parameter(vector(phase, m, self._path_or_class("phase")), unit="rad",
                                description="Phases of sine waves")
 

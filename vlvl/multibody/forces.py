@@ -52,7 +52,8 @@ class LineForceBase(Component):
     length = Variable(1.0, unit="m", description="Distance between the origin of frame_a and the origin of frame_b")
     f = Variable(unit="N", description="Line force acting on frame_a and negative on frame_b")
     r_rel_0 = Variable(unit="m", shape=(3,), description="Position vector from frame_a to frame_b, resolved in world")
-    e_rel_0 = Variable([1.0, 0.0, 0.0], unit="1", shape=(3,), description="Unit vector from frame_a to frame_b, resolved in world")
+    e_rel_0 = Variable([1.0, 0.0, 0.0], unit="1", shape=(3,),
+                       description="Unit vector from frame_a to frame_b, resolved in world")
 
     def line_equations(self):
         self.eq(self.r_rel_0, self.frame_b.r_0 - self.frame_a.r_0)

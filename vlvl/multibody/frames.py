@@ -47,12 +47,17 @@ class Frame(Connector):
     """
 
     domain = "MultiBody"
-    r_0 = Potential(unit="m", shape=(3,), description="Position vector from world frame to the connector frame origin, resolved in world frame")
-    R = Potential(unit="1", shape=(3, 3), start=np.eye(3), description="Transformation matrix from world frame to the connector frame")
-    v_0 = Potential(unit="m/s", shape=(3,), description="Absolute velocity of the frame origin, resolved in world frame")
+    r_0 = Potential(unit="m", shape=(3,),
+                    description="Position vector from world frame to the connector frame origin, resolved in world frame")
+    R = Potential(unit="1", shape=(3, 3), start=np.eye(3),
+                  description="Transformation matrix from world frame to the connector frame")
+    v_0 = Potential(unit="m/s", shape=(3,),
+                    description="Absolute velocity of the frame origin, resolved in world frame")
     w = Potential(unit="rad/s", shape=(3,), description="Absolute angular velocity of the frame, resolved in the frame")
-    a_0 = Potential(unit="m/s2", shape=(3,), description="Absolute acceleration of the frame origin, resolved in world frame")
-    z = Potential(unit="rad/s2", shape=(3,), description="Absolute angular acceleration of the frame, resolved in the frame")
+    a_0 = Potential(unit="m/s2", shape=(3,),
+                    description="Absolute acceleration of the frame origin, resolved in world frame")
+    z = Potential(unit="rad/s2", shape=(3,),
+                  description="Absolute angular acceleration of the frame, resolved in the frame")
     f = Flow(unit="N", shape=(3,), description="Cut force resolved in connector frame")
     t = Flow(unit="N.m", shape=(3,), description="Cut torque resolved in connector frame")
 

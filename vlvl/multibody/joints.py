@@ -13,8 +13,8 @@ import numpy as np
 from ..core import Component, Parameter, Port, Start, Variable
 from ..mechanics import rotational as rot
 from ..mechanics import translational as tra
-from .frames import (Frame_a, Frame_b, Kin, axes_rotations, ddt, from_Q, kinematics_of, planar_rotation,
-                     propagate, quaternion_kinematics, quaternion_rate_matrix, set_kinematics, to_Q_numeric, transmit_forces, vec, vex)
+from .frames import (Frame_a, Frame_b, Kin, axes_rotations, ddt, kinematics_of, planar_rotation, propagate,
+                     quaternion_kinematics, set_kinematics, to_Q_numeric, transmit_forces, vex)
 
 ZERO3 = [0.0, 0.0, 0.0]
 
@@ -113,7 +113,8 @@ class Prismatic(Component):
     n = Parameter([1.0, 0.0, 0.0], unit="1", description="Axis of translation resolved in frame_a")
     useAxisFlange = Parameter(False, structural=True, description="Enable axis flange")  # noqa: N815
     dependent = Parameter(False, structural=True, description="Coordinate determined by a loop element")
-    s_offset = Parameter(0.0, unit="m", description="Relative distance offset (distance between frame_a and frame_b = s_offset + s)")
+    s_offset = Parameter(0.0, unit="m",
+                         description="Relative distance offset (distance between frame_a and frame_b = s_offset + s)")
     s = Variable(0.0, unit="m", description="Relative distance between frame_a and frame_b")
     v = Variable(0.0, unit="m/s", description="First derivative of s (relative velocity)")
     a = Variable(0.0, unit="m/s2", description="Second derivative of s (relative acceleration)")
@@ -199,8 +200,8 @@ class Spherical(Component):
     """Spherical joint with relative-orientation states (MSL ``Joints.Spherical`` with
     ``enforceStates=true, useQuaternions=true``).
 
-    States: the quaternion ``Q`` of frame_b relative to frame_a (Q[4] real part, see ``quaternions``) and ``w_rel`` (relative angular velocity resolved in
-    frame_b). The joint transmits no torque.
+    States: the quaternion ``Q`` of frame_b relative to frame_a (Q[4] real part, see ``quaternions``)
+    and ``w_rel`` (relative angular velocity resolved in frame_b). The joint transmits no torque.
 
     Ports
     -----
@@ -355,12 +356,16 @@ class UniversalSpherical(Component):
     frame_a = Port(Frame_a)
     frame_b = Port(Frame_b)
     frame_ia = Port(Frame_a, "Coordinate system at the origin of frame_a fixed at the rod")
-    rRod_ia = Parameter([1.0, 0.0, 0.0], unit="m", description="Vector from origin of frame_a to origin of frame_b, resolved in frame_ia")  # noqa: N815
+    rRod_ia = Parameter([1.0, 0.0, 0.0], unit="m",  # noqa: N815
+                        description="Vector from origin of frame_a to origin of frame_b, resolved in frame_ia")
     n1_a = Parameter([0.0, 0.0, 1.0], unit="1", description="Axis 1 of universal joint resolved in frame_a")
-    rodLength = Parameter(None, unit="m", description="Distance between the origins of frame_a and frame_b")  # noqa: N815
+    rodLength = Parameter(None, unit="m",  # noqa: N815
+                          description="Distance between the origins of frame_a and frame_b")
     constraint = Parameter(True, structural=True, description="Write the loop constraint")
-    f_rod = Variable(0.0, unit="N", description="Constraint force in direction of the rod (positive, if rod is pressed)")
-    rRod_0 = Variable(unit="m", shape=(3,), description="Position vector from frame_a to frame_b resolved in world frame")  # noqa: N815
+    f_rod = Variable(0.0, unit="N",
+                     description="Constraint force in direction of the rod (positive, if rod is pressed)")
+    rRod_0 = Variable(unit="m", shape=(3,),  # noqa: N815
+                      description="Position vector from frame_a to frame_b resolved in world frame")
 
     def __init__(self, **kw):
         if kw.get("rodLength") is None:
@@ -431,8 +436,10 @@ class JointUSP(Component):
     frame_ib = Port(Frame_b, "Coordinate system at origin of frame_b fixed at rod 2")
     n1_a = Parameter([0.0, 0.0, 1.0], unit="1", description="Axis 1 of universal joint resolved in frame_a")
     n_b = Parameter([1.0, 0.0, 0.0], unit="1", description="Axis of prismatic joint fixed and resolved in frame_b")
-    rRod1_ia = Parameter([1.0, 0.0, 0.0], unit="m", description="Vector from origin of frame_a to spherical joint, resolved in frame_ia")  # noqa: N815
-    rRod2_ib = Parameter([-1.0, 0.0, 0.0], unit="m", description="Vector from origin of frame_ib to spherical joint, resolved in frame_ib")  # noqa: N815
+    rRod1_ia = Parameter([1.0, 0.0, 0.0], unit="m",  # noqa: N815
+                         description="Vector from origin of frame_a to spherical joint, resolved in frame_ia")
+    rRod2_ib = Parameter([-1.0, 0.0, 0.0], unit="m",  # noqa: N815
+                         description="Vector from origin of frame_ib to spherical joint, resolved in frame_ib")
     s_offset = Parameter(0.0, unit="m", description="Relative distance offset of prismatic joint")
     positiveBranch = Parameter(True, structural=True, description="Branch of the analytic solution")  # noqa: N815
 
@@ -493,8 +500,10 @@ class JointRRP(Component):
     frame_ib = Port(Frame_b, "Coordinate system at origin of frame_b fixed at connecting rod of revolute and prismatic joint")
     n_a = Parameter([0.0, 0.0, 1.0], unit="1", description="Axes of the two revolute joints resolved in frame_a")
     n_b = Parameter([-1.0, 0.0, 0.0], unit="1", description="Axis of prismatic joint fixed and resolved in frame_b")
-    rRod1_ia = Parameter([1.0, 0.0, 0.0], unit="m", description="Vector from origin of frame_a to revolute joint in the middle, resolved in frame_ia")  # noqa: N815
-    rRod2_ib = Parameter([-1.0, 0.0, 0.0], unit="m", description="Vector from origin of frame_ib to revolute joint in the middle, resolved in frame_ib")  # noqa: N815
+    rRod1_ia = Parameter([1.0, 0.0, 0.0], unit="m",  # noqa: N815
+                         description="Vector from origin of frame_a to revolute joint in the middle, resolved in frame_ia")
+    rRod2_ib = Parameter([-1.0, 0.0, 0.0], unit="m",  # noqa: N815
+                         description="Vector from origin of frame_ib to revolute joint in the middle, resolved in frame_ib")
     s_offset = Parameter(0.0, unit="m", description="Relative distance offset of prismatic joint")
     positiveBranch = Parameter(False, structural=True, description="Branch of the analytic solution")  # noqa: N815
 
@@ -533,9 +542,11 @@ class JointSSP(Component):
     frame_b = Port(Frame_b)
     frame_im = Port(Frame_b, "Coordinate system at the origin of spherical joint in the middle fixed at rod 2")
     frame_ib = Port(Frame_b, "Coordinate system at origin of frame_b fixed at rod 2")
-    rod1Length = Parameter(None, unit="m", structural=True, description="Distance between the origins of the two spherical joints")  # noqa: N815
+    rod1Length = Parameter(None, unit="m", structural=True,  # noqa: N815
+                           description="Distance between the origins of the two spherical joints")
     n_b = Parameter([0.0, 0.0, 1.0], unit="1", description="Axis of prismatic joint fixed and resolved in frame_b")
-    rRod2_ib = Parameter([1.0, 0.0, 0.0], unit="m", description="Vector from origin of frame_ib to spherical joint in the middle, resolved in frame_ib")  # noqa: N815
+    rRod2_ib = Parameter([1.0, 0.0, 0.0], unit="m",  # noqa: N815
+                         description="Vector from origin of frame_ib to spherical joint in the middle, resolved in frame_ib")
     s_offset = Parameter(0.0, unit="m", description="Relative distance offset of prismatic joint")
     positiveBranch = Parameter(True, structural=True, description="Branch of the analytic solution")  # noqa: N815
 

@@ -8,9 +8,8 @@ import casadi as ca
 import numpy as np
 
 from ..core import Component, Outer, Parameter, Port, RealInput, Start, Variable
-from .frames import (Frame_a, Frame_b, axes_rotations, fixed_kinematics, from_nxy, from_Q,
-                     planar_rotation, propagate, quaternion_kinematics, quaternion_rate_matrix, set_kinematics, to_Q_numeric,
-                     to_Q_smooth, transmit_forces, vec)
+from .frames import (Frame_a, Frame_b, axes_rotations, fixed_kinematics, from_nxy, planar_rotation, propagate,
+                     quaternion_kinematics, set_kinematics, to_Q_numeric, to_Q_smooth, transmit_forces)
 from .world import World
 
 ZERO3 = [0.0, 0.0, 0.0]
@@ -140,7 +139,8 @@ class Body(Component):
     world = Outer(World)
     frame_a = Port(Frame_a, "Coordinate system fixed at body")
     m = Parameter(1.0, unit="kg", min=0.0, description="Mass of rigid body")
-    r_CM = Parameter(None, unit="m", shape=(3,), description="Vector from frame_a to center of mass, resolved in frame_a")
+    r_CM = Parameter(None, unit="m", shape=(3,),
+                     description="Vector from frame_a to center of mass, resolved in frame_a")
     I_11 = Parameter(0.001, unit="kg.m2", min=0.0, description="Element (1,1) of inertia tensor")
     I_22 = Parameter(0.001, unit="kg.m2", min=0.0, description="Element (2,2) of inertia tensor")
     I_33 = Parameter(0.001, unit="kg.m2", min=0.0, description="Element (3,3) of inertia tensor")
@@ -154,13 +154,15 @@ class Body(Component):
     angles_start = Parameter(ZERO3, structural=True, description="Initial orientation angles (free body)")
     sequence_start = Parameter((1, 2, 3), structural=True, description="Axis sequence of angles_start")
     w_0_start = Parameter(ZERO3, structural=True, description="Initial angular velocity resolved in world")
-    quaternions = Parameter("ode", structural=True, description="Quaternion formulation of a free body: 'ode' or 'constraint'")
+    quaternions = Parameter("ode", structural=True,
+                            description="Quaternion formulation of a free body: 'ode' or 'constraint'")
 
     r_0 = Variable(unit="m", shape=(3,), description="Position vector from origin of world frame to origin of frame_a")
     v_0 = Variable(unit="m/s", shape=(3,), description="Absolute velocity of frame_a, resolved in world frame")
     a_0 = Variable(unit="m/s2", shape=(3,), description="Absolute acceleration of frame_a resolved in world frame")
     w_a = Variable(unit="rad/s", shape=(3,), description="Absolute angular velocity of frame_a resolved in frame_a")
-    z_a = Variable(unit="rad/s2", shape=(3,), description="Absolute angular acceleration of frame_a resolved in frame_a")
+    z_a = Variable(unit="rad/s2", shape=(3,),
+                   description="Absolute angular acceleration of frame_a resolved in frame_a")
 
     def __init__(self, **kw):
         super().__init__(**kw)

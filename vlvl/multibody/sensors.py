@@ -32,7 +32,8 @@ def _resolve(choice, vec_0, frames, allowed):
 class _Absolute(Component):
     partial = True
     frame_a = Port(Frame_a, "Coordinate system from which the kinematic quantity is measured")
-    resolveInFrame = Parameter("world", structural=True, description="Frame in which the output is resolved")  # noqa: N815
+    resolveInFrame = Parameter("world", structural=True,  # noqa: N815
+                               description="Frame in which the output is resolved")
 
     def _out(self, vec_0):
         return _resolve(self.resolveInFrame, vec_0, {"frame_a": self.frame_a}, _RES_ABS)
@@ -111,7 +112,8 @@ class _Relative(Component):
     partial = True
     frame_a = Port(Frame_a)
     frame_b = Port(Frame_b)
-    resolveInFrame = Parameter("frame_a", structural=True, description="Frame in which the output is resolved")  # noqa: N815
+    resolveInFrame = Parameter("frame_a", structural=True,  # noqa: N815
+                               description="Frame in which the output is resolved")
 
     def _out(self, vec_0):
         return _resolve(self.resolveInFrame, vec_0, {"frame_a": self.frame_a, "frame_b": self.frame_b}, _RES_REL)
@@ -140,7 +142,8 @@ class RelativePosition(Component):
     frame_a = Port(Frame_a)
     frame_b = Port(Frame_b)
     r_rel = RealOutput(shape=(3,), unit="m", description="Relative position vector")
-    resolveInFrame = Parameter("frame_a", structural=True, description="Frame in which the output is resolved")  # noqa: N815
+    resolveInFrame = Parameter("frame_a", structural=True,  # noqa: N815
+                               description="Frame in which the output is resolved")
 
     def __init__(self, **kw):
         super().__init__(**kw)

@@ -1,7 +1,7 @@
 """The CasADi functions an FMU is generated from, for one state selection of a compiled model.
 
-All functions take dense column vectors and return dense outputs (Jacobians column-major), so
-the C wrapper can treat every buffer as a plain array.
+All functions take dense column vectors and return dense outputs, except the Jacobians of
+``vlvl_jacx``, which keep their CasADi sparsity (compressed columns) and are scattered in C.
 
 ``x``: continuous states, ``z``: implicit algebraic unknowns left after causalization (``zrem``),
 ``p``: parameters, ``d``: [discrete variables, relations, when-pre conditions], ``u``: input
@@ -13,8 +13,8 @@ name           inputs                                outputs
 =============  ====================================  ==========================================
 vlvl_deriv     x, z, p, d, u, t                      xdot
 vlvl_res       x, z, p, d, u, t                      res (implicit algebraic residuals)
-vlvl_jacx      x, z, p, d, u, t                      d xdot/dx, d xdot/dz, d res/dx, d res/dz
-vlvl_jacall    x, z, p, d, u, t                      dF/dx, dF/dz, dF/dv, d res/dv  (F = [xdot; y])
+vlvl_jacx      x, z, p, d, u, t                      d xdot/dx, d xdot/dz, d res/dx, d res/dz (sparse)
+vlvl_jvp       x, z, p, d, u, t, dx, dz, dv          dF, dR: forward derivatives of F = [xdot; y], res
 vlvl_wfull     x, z, p, d, u, t                      w (every unknown at every derivative level)
 vlvl_ind       w, p, d, u, t                         g (relation indicators)
 vlvl_event     w, p, d, u, t                         dv, cond, fire, w_new (event update)
@@ -85,13 +85,21 @@ def build_functions(model, dummies) -> FmuFunctions:
             return ca.SX(a.numel(), b.numel())
         return ca.jacobian(a, b)
 
+    dx, dz, dv = ca.SX.sym("dx", x.numel()), ca.SX.sym("dz", z.numel()), ca.SX.sym("dv", v.numel())
+    xzv, dxzv = ca.vertcat(x, z, v), ca.vertcat(dx, dz, dv)
+
+    def jtimes(e):
+        if e.numel() == 0 or xzv.numel() == 0:
+            return ca.SX(e.numel(), 1)
+        return ca.jtimes(e, xzv, dxzv)
+
     fns = [
         ca.Function("vlvl_deriv", args, [_dense(xdot)], names, ["xdot"]),
         ca.Function("vlvl_res", args, [_dense(res)], names, ["res"]),
-        ca.Function("vlvl_jacx", args, [_dense(jac(xdot, x)), _dense(jac(xdot, z)), _dense(jac(res, x)),
-                                        _dense(jac(res, z))], names, ["fx", "fz", "rx", "rz"]),
-        ca.Function("vlvl_jacall", args, [_dense(jac(F, x)), _dense(jac(F, z)), _dense(jac(F, v)),
-                                          _dense(jac(res, v))], names, ["Fx", "Fz", "Fv", "Rv"]),
+        ca.Function("vlvl_jacx", args, [jac(xdot, x), jac(xdot, z), jac(res, x), jac(res, z)], names,
+                    ["fx", "fz", "rx", "rz"]),
+        ca.Function("vlvl_jvp", args + [dx, dz, dv], [_dense(jtimes(F)), _dense(jtimes(res))],
+                    names + ["dx", "dz", "dv"], ["dF", "dR"]),
         ca.Function("vlvl_wfull", args, [_dense(wfull)], names, ["w"]),
         ca.Function("vlvl_ind", wargs, [_dense(model.f_ind(*wargs))], wnames, ["g"]),
         ca.Function("vlvl_event", wargs, [_dense(e) for e in model.f_event(*wargs)], wnames,

@@ -45,7 +45,7 @@ typedef struct {
     casadi_int *iw;
     casadi_real *rw;
     /* scratch for linear algebra and the integrator */
-    double *A, *B, *C, *vec;
+    double *A, *B, *C, *vec, *jnz;
     int *piv;
     double h;               /* CS: current internal step */
     double next_event_time;
@@ -70,11 +70,11 @@ static void logmsg(Inst *c, fmi2Status st, const char *cat, const char *fmt, ...
 #define ERR(c, ...) (logmsg((c), fmi2Error, "logStatusError", __VA_ARGS__), (c)->state = ST_ERROR, fmi2Error)
 
 /* ------------------------------------------------------------------ CasADi calls */
-static const cfun_t FUNS[] = {vlvl_deriv, vlvl_res, vlvl_jacx, vlvl_jacall, vlvl_wfull, vlvl_ind, vlvl_event,
+static const cfun_t FUNS[] = {vlvl_deriv, vlvl_res, vlvl_jacx, vlvl_jvp, vlvl_wfull, vlvl_ind, vlvl_event,
                               vlvl_out};
-static const cwork_t WORKS[] = {vlvl_deriv_work, vlvl_res_work, vlvl_jacx_work, vlvl_jacall_work,
+static const cwork_t WORKS[] = {vlvl_deriv_work, vlvl_res_work, vlvl_jacx_work, vlvl_jvp_work,
                                 vlvl_wfull_work, vlvl_ind_work, vlvl_event_work, vlvl_out_work};
-enum { F_DERIV, F_RES, F_JACX, F_JACALL, F_WFULL, F_IND, F_EVENT, F_OUT, NFUN };
+enum { F_DERIV, F_RES, F_JACX, F_JVP, F_WFULL, F_IND, F_EVENT, F_OUT, NFUN };
 
 static int call6(Inst *c, int f, const double *x, const double *z, double t, double *r0, double *r1,
                  double *r2, double *r3) {
@@ -90,6 +90,39 @@ static int call5(Inst *c, int f, const double *w, const double *d, double t, dou
     c->arg[0] = w; c->arg[1] = c->p; c->arg[2] = d; c->arg[3] = c->u; c->arg[4] = &t;
     c->res[0] = r0; c->res[1] = r1; c->res[2] = r2; c->res[3] = r3;
     return FUNS[f](c->arg, c->res, c->iw, c->rw, 0);
+}
+
+/* the four sparse Jacobians of vlvl_jacx scattered into dense column-major arrays (NULL: not wanted) */
+/* CasADi's compressed sparsity: [nrow, ncol, colind[ncol + 1], row[nnz]], or [nrow, ncol, 1] if dense
+ * (colind[0] is always 0, so a 1 there marks the dense form) */
+static casadi_int jacx_nnz(int i) {
+    const casadi_int *sp = vlvl_jacx_sparsity_out(i);
+    if (sp[2] == 1) return sp[0] * sp[1];
+    return sp[2 + sp[1]];
+}
+
+static int call_jacx(Inst *c, const double *x, const double *z, double t, double *D0, double *D1, double *D2,
+                     double *D3) {
+    double *nz[4], *D[4];
+    int i;
+    casadi_int off = 0;
+    D[0] = D0; D[1] = D1; D[2] = D2; D[3] = D3;
+    for (i = 0; i < 4; i++) { nz[i] = c->jnz + off; off += jacx_nnz(i); }
+    if (call6(c, F_JACX, x, z, t, nz[0], nz[1], nz[2], nz[3])) return -1;
+    for (i = 0; i < 4; i++) {
+        const casadi_int *sp = vlvl_jacx_sparsity_out(i);
+        casadi_int nrow = sp[0], ncol = sp[1], j, k;
+        const casadi_int *colind = sp + 2, *row = sp + 3 + ncol;
+        if (!D[i]) continue;
+        if (sp[2] == 1) {
+            memcpy(D[i], nz[i], sizeof(double) * (size_t)(nrow * ncol));
+            continue;
+        }
+        for (k = 0; k < nrow * ncol; k++) D[i][k] = 0.0;
+        for (j = 0; j < ncol; j++)
+            for (k = colind[j]; k < colind[j + 1]; k++) D[i][row[k] + j * nrow] = nz[i][k];
+    }
+    return 0;
 }
 
 /* ------------------------------------------------------------------ dense LU (column-major) */
@@ -130,7 +163,7 @@ static void lu_solve(int n, const double *A, const int *piv, double *b) {
 static int solve_z(Inst *c, const double *x, double *z, double t) {
 #if NZ > 0
     int it, i;
-    double R[NZ], Jxx[MAX1(NX * NX)], Jxz[MAX1(NX * NZ)], Rx[MAX1(NZ * NX)];
+    double R[NZ];
     double *Rz = c->C;
     int *piv = c->piv;
     for (it = 0; it < 60; it++) {
@@ -138,7 +171,7 @@ static int solve_z(Inst *c, const double *x, double *z, double t) {
         if (call6(c, F_RES, x, z, t, R, NULL, NULL, NULL)) return -1;
         for (i = 0; i < NZ; i++) nr = fmax(nr, fabs(R[i]));
         if (!isfinite(nr)) return -1;
-        if (call6(c, F_JACX, x, z, t, Jxx, Jxz, Rx, Rz)) return -1;
+        if (call_jacx(c, x, z, t, NULL, NULL, NULL, Rz)) return -1;
         if (lu_factor(NZ, Rz, piv)) return -1;
         for (i = 0; i < NZ; i++) R[i] = -R[i];
         lu_solve(NZ, Rz, piv, R);
@@ -167,7 +200,7 @@ static int jac_total(Inst *c, const double *x, double t, double *J) {
 #if NZ > 0
     int i, j, k;
     double *Jxz = c->B, *Rx = c->B + MAX1(NX * NZ), *Rz = c->C;
-    if (call6(c, F_JACX, x, c->z, t, J, Jxz, Rx, Rz)) return -1;
+    if (call_jacx(c, x, c->z, t, J, Jxz, Rx, Rz)) return -1;
     if (lu_factor(NZ, Rz, c->piv)) return -1;
     for (j = 0; j < NX; j++) {
         double col[NZ];
@@ -179,7 +212,7 @@ static int jac_total(Inst *c, const double *x, double t, double *J) {
     return 0;
 #else
     if (NX == 0) return 0;
-    return call6(c, F_JACX, x, c->z, t, J, NULL, NULL, NULL);
+    return call_jacx(c, x, c->z, t, J, NULL, NULL, NULL);
 #endif
 }
 
@@ -626,6 +659,7 @@ static void free_instance(Inst *c) {
     if (c->C) fr(c->C);
     if (c->vec) fr(c->vec);
     if (c->piv) fr(c->piv);
+    if (c->jnz) fr(c->jnz);
     if (c->name) fr(c->name);
     fr(c);
 }
@@ -682,7 +716,7 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
         if (i > sz_iw) sz_iw = i;
         if (w > sz_w) sz_w = w;
     }
-    if (sz_arg < 6) sz_arg = 6;
+    if (sz_arg < 9) sz_arg = 9;
     if (sz_res < 4) sz_res = 4;
     c->arg = (const casadi_real **)zalloc(c, (size_t)sz_arg, sizeof(casadi_real *));
     c->res = (casadi_real **)zalloc(c, (size_t)sz_res, sizeof(casadi_real *));
@@ -693,7 +727,8 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
     c->C = (double *)zalloc(c, (size_t)(NZ * NZ), sizeof(double));
     c->vec = (double *)zalloc(c, (size_t)(NW), sizeof(double));
     c->piv = (int *)zalloc(c, (size_t)(MAX1(NZ) + MAX1(NX)), sizeof(int));
-    if (!c->name || !c->arg || !c->res || !c->iw || !c->rw || !c->A || !c->B || !c->C || !c->vec || !c->piv) {
+    c->jnz = (double *)zalloc(c, (size_t)(jacx_nnz(0) + jacx_nnz(1) + jacx_nnz(2) + jacx_nnz(3)), sizeof(double));
+    if (!c->name || !c->arg || !c->res || !c->iw || !c->rw || !c->A || !c->B || !c->C || !c->vec || !c->piv || !c->jnz) {
         free_instance(c);
         return NULL;
     }
@@ -896,23 +931,34 @@ fmi2Status fmi2SerializedFMUstateSize(fmi2Component c, fmi2FMUstate s, size_t *n
 fmi2Status fmi2SerializeFMUstate(fmi2Component c, fmi2FMUstate s, fmi2Byte b[], size_t n) { (void)s; (void)b; (void)n; return ERR((Inst *)c, "FMU state serialization is not supported"); }
 fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte b[], size_t n, fmi2FMUstate *s) { (void)s; (void)b; (void)n; return ERR((Inst *)c, "FMU state serialization is not supported"); }
 
-/* d F / d known for F = [xdot; y], knowns = states and Real inputs, with z eliminated */
+/* d F / d known for F = [xdot; y], knowns = states and Real inputs, with z eliminated:
+ * dz = -Rz^-1 (Rx dx + Rv dv), dF = Fx dx + Fz dz + Fv dv (two forward-mode products of vlvl_jvp) */
+static int jvp(Inst *c, const double *dx, const double *dz, const double *dv, double *dF, double *dR) {
+    const double t = c->t;
+    c->arg[0] = c->x; c->arg[1] = c->z; c->arg[2] = c->p; c->arg[3] = c->d; c->arg[4] = c->u; c->arg[5] = &t;
+    c->arg[6] = dx; c->arg[7] = dz; c->arg[8] = dv;
+    c->res[0] = dF; c->res[1] = dR;
+    return FUNS[F_JVP](c->arg, c->res, c->iw, c->rw, 0);
+}
+
 fmi2Status fmi2GetDirectionalDerivative(fmi2Component comp, const fmi2ValueReference vUnknown[], size_t nU,
                                         const fmi2ValueReference vKnown[], size_t nK, const fmi2Real dvKnown[],
                                         fmi2Real dvUnknown[]) {
     Inst *c = (Inst *)comp;
-    double dx[MAX1(NX)], dv[MAX1(NV)], dz[MAX1(NZ)];
-    double *Fx, *Fz, *Fv, *Rv;
+    double dx[MAX1(NX)], dv[MAX1(NV)], dz[MAX1(NZ)], dR[MAX1(NZ)];
+    double *dF;
     size_t k;
     int i, j;
-    const int NF = NX + NY;
     fmi2Status s;
     if (!c) return fmi2Error;
     if (c->state == ST_INSTANTIATED || c->state == ST_ERROR) return ERR(c, "fmi2GetDirectionalDerivative: wrong state");
+    if ((nU && (!vUnknown || !dvUnknown)) || (nK && (!vKnown || !dvKnown)))
+        return ERR(c, "fmi2GetDirectionalDerivative: NULL argument");
     s = compute(c);
     if (s != fmi2OK) return s;
     for (i = 0; i < NX; i++) dx[i] = 0.0;
     for (i = 0; i < NV; i++) dv[i] = 0.0;
+    for (i = 0; i < NZ; i++) dz[i] = 0.0;
     for (k = 0; k < nK; k++) {
         int kind, idx;
         if (vKnown[k] >= NREAL) return ERR(c, "fmi2GetDirectionalDerivative: unknown value reference %u", vKnown[k]);
@@ -926,45 +972,40 @@ fmi2Status fmi2GetDirectionalDerivative(fmi2Component comp, const fmi2ValueRefer
         } else
             return ERR(c, "fmi2GetDirectionalDerivative: %s is not a state or an input", vlvl_real_name[vKnown[k]]);
     }
-    Fx = (double *)c->cb.allocateMemory((size_t)MAX1(NF * NX) + MAX1(NF * NZ) + MAX1(NF * NV) + MAX1(NZ * NV), sizeof(double));
-    if (!Fx) return ERR(c, "out of memory");
-    Fz = Fx + MAX1(NF * NX);
-    Fv = Fz + MAX1(NF * NZ);
-    Rv = Fv + MAX1(NF * NV);
-    if (call6(c, F_JACALL, c->x, c->z, c->t, Fx, Fz, Fv, Rv)) { c->cb.freeMemory(Fx); return ERR(c, "Jacobian evaluation failed"); }
+    dF = (double *)c->cb.allocateMemory((size_t)MAX1(NX + NY), sizeof(double));
+    if (!dF) return ERR(c, "out of memory");
 #if NZ > 0
-    {   /* dz = -Rz^-1 (Rx dx + Rv dv) */
-        double Jxx[MAX1(NX * NX)], Jxz[MAX1(NX * NZ)], Rx[MAX1(NZ * NX)];
-        double *Rz = c->C;
-        if (call6(c, F_JACX, c->x, c->z, c->t, Jxx, Jxz, Rx, Rz) || lu_factor(NZ, Rz, c->piv)) {
-            c->cb.freeMemory(Fx); return ERR(c, "Jacobian evaluation failed");
-        }
-        for (i = 0; i < NZ; i++) {
-            double sum = 0.0;
-            for (j = 0; j < NX; j++) sum += Rx[i + j * NZ] * dx[j];
-            for (j = 0; j < NV; j++) sum += Rv[i + j * NZ] * dv[j];
-            dz[i] = -sum;
-        }
-        lu_solve(NZ, Rz, c->piv, dz);
+    if (jvp(c, dx, dz, dv, dF, dR) || call_jacx(c, c->x, c->z, c->t, NULL, NULL, NULL, c->C) ||
+        lu_factor(NZ, c->C, c->piv)) {
+        c->cb.freeMemory(dF);
+        return ERR(c, "fmi2GetDirectionalDerivative: Jacobian evaluation failed");
     }
-#else
-    dz[0] = 0.0;
+    for (i = 0; i < NZ; i++) dz[i] = -dR[i];
+    lu_solve(NZ, c->C, c->piv, dz);
 #endif
+    if (jvp(c, dx, dz, dv, dF, dR)) {
+        c->cb.freeMemory(dF);
+        return ERR(c, "fmi2GetDirectionalDerivative: evaluation failed");
+    }
     for (k = 0; k < nU; k++) {
-        int kind, idx, row;
-        double sum = 0.0;
-        if (vUnknown[k] >= NREAL) { c->cb.freeMemory(Fx); return ERR(c, "fmi2GetDirectionalDerivative: unknown value reference %u", vUnknown[k]); }
+        int kind, idx;
+        if (vUnknown[k] >= NREAL) {
+            c->cb.freeMemory(dF);
+            return ERR(c, "fmi2GetDirectionalDerivative: unknown value reference %u", vUnknown[k]);
+        }
         kind = vlvl_real_kind[vUnknown[k]];
         idx = vlvl_real_index[vUnknown[k]];
-        if (kind == 4) { dvUnknown[k] = dx[idx]; continue; }
-        if (kind == 1 || kind == 2) { dvUnknown[k] = 0.0; continue; }
-        row = kind == 3 ? idx : NX + idx;
-        for (j = 0; j < NX; j++) sum += Fx[row + j * NF] * dx[j];
-        for (j = 0; j < NZ; j++) sum += Fz[row + j * NF] * dz[j];
-        for (j = 0; j < NV; j++) sum += Fv[row + j * NF] * dv[j];
-        dvUnknown[k] = sum;
+        if (kind == 4) dvUnknown[k] = dx[idx];
+        else if (kind == 1) dvUnknown[k] = 0.0;
+        else if (kind == 2) {
+            double sum = 0.0;
+            for (j = 0; j < NV; j++)
+                if (vlvl_v_index[j] == idx) sum += dv[j];
+            dvUnknown[k] = sum;
+        } else
+            dvUnknown[k] = dF[kind == 3 ? idx : NX + idx];
     }
-    c->cb.freeMemory(Fx);
+    c->cb.freeMemory(dF);
     return fmi2OK;
 }
 

@@ -9,12 +9,17 @@ grounded through 1 MOhm; the DC minus rail is grounded. The RMS sensors of the M
 measure and are left out (the current sensor is a short circuit, the voltage sensor draws no
 current).
 
-Status: the model is complete and matches the reference over the first 50 ms to ~2e-5 of the
-signal ranges when the core is patched, but it does not run through with the current core: the
-post-event algebraic re-solve (``Model.zsolver``, unscaled Newton) fails at the first diode
-commutation (t = 4.41 ms; Jacobian condition 1e16 unscaled, 1.6e7 after row/column
-equilibration), ``Simulation._localize`` calls IDAS without the fallbacks of ``_integrate``, and
-event localization costs ~17000 IDAS steps per diode switching. See the machines report.
+Status: the model is complete but does not run through with the current core: the post-event
+algebraic re-solve (``Model.zsolver``, unscaled Newton) fails at the first diode commutation
+(t = 4.41 ms; Jacobian condition 1e16 unscaled, 1.6e7 after row/column equilibration), and
+``Simulation._localize`` calls IDAS without the fallbacks of ``_integrate``. With those two points
+patched (a scaled Newton, the fallbacks in ``_localize``, plus the fallback calc_ic=False with
+suppress_algebraic) the run with the settings below takes about 42 s (1.45e6 IDAS steps, 98 % of
+them in event localization; 142 diode events, the reference has 147 rows at events) and all six
+signals lie inside the 2e-3 tube (max deviation 6.9e-5).
+
+atol: the zero-sequence and blocked-diode leakage currents are ~1e-10 A, so the runner's default
+atol = 1e-10 asks IDAS to resolve them relatively; 1e-6 A is far below the compared signals.
 """
 import math
 
@@ -58,6 +63,9 @@ class Limiter(vl.Component):
     def equations(self):
         self.eq(self.y, ca.if_else(self.u > self.uMax, self.uMax,
                                    ca.if_else(self.u < self.uMin, self.uMin, self.u)))
+
+
+SIMULATE = {"rtol": 1e-8, "atol": 1e-6}
 
 
 class SMPM_Braking(vl.Component):  # noqa: N801

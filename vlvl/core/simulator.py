@@ -20,8 +20,10 @@ Mechanism (owned by vlvl; CasADi's experimental integrator events are not used):
 """
 from __future__ import annotations
 
+import os
 import re
 import sys
+import tempfile
 import time as _time
 
 import casadi as ca
@@ -34,6 +36,36 @@ from .inputs import InputSet
 from .result import Result
 
 _LEVELS = (1, 2, 4, 8, 16, 32, 64, 128, 256, 512, 1024)
+
+
+class _captured_stderr:
+    """Capture what SUNDIALS prints on file descriptor 2 during a call (kept for error messages)."""
+
+    def __init__(self, sink: list):
+        self.sink = sink
+
+    def __enter__(self):
+        try:
+            sys.stderr.flush()
+            self.saved = os.dup(2)
+            self.tmp = tempfile.TemporaryFile(mode="w+b")
+            os.dup2(self.tmp.fileno(), 2)
+        except OSError:
+            self.saved = None
+        return self
+
+    def __exit__(self, *exc):
+        if self.saved is None:
+            return False
+        os.dup2(self.saved, 2)
+        os.close(self.saved)
+        self.tmp.seek(0)
+        text = self.tmp.read().decode(errors="replace").strip()
+        self.tmp.close()
+        if text:
+            self.sink.append(text)
+            del self.sink[:-20]
+        return False
 
 
 class _Progress:
@@ -102,6 +134,7 @@ class Simulation:
         # outputs
         self.rows_t, self.rows_w, self.rows_d, self.rows_u = [], [], [], []
         self.events = []
+        self._solver_messages = []
         self.stats = {"steps": 0, "residual_evaluations": 0, "jacobian_evaluations": 0, "integrator_calls": 0,
                       "events": 0, "state_events": 0, "time_events": 0, "event_iterations": 0,
                       "state_reselections": 0, "robust_calls": 0,
@@ -360,7 +393,8 @@ class Simulation:
         c = tk[:-1] - dt * np.arange(n)
         U = np.vstack([dt, c])
         pd = np.concatenate([self.p, d, self.u_chunk])
-        out = integ(x0=w[states] if states else np.zeros(1), z0=w[zrem], p=pd, u=U)
+        with _captured_stderr(self._solver_messages):
+            out = integ(x0=w[states] if states else np.zeros(1), z0=w[zrem], p=pd, u=U)
         st = integ.stats()
         self.stats["steps"] += int(st.get("nsteps", 0))
         self.stats["residual_evaluations"] += int(st.get("nfevals", 0))
@@ -397,8 +431,10 @@ class Simulation:
                     continue
                 msg = str(exc)
                 detail = re.findall(r'(IDA_\w+|"[A-Z_]+")', msg)
+                said = self._solver_messages[-1].splitlines()[-1] if self._solver_messages else ""
                 self._fail(f"IDAS could not integrate beyond this point "
-                           f"({', '.join(detail[:2]) or msg.strip().splitlines()[-1]})",
+                           f"({', '.join(detail[:2]) or msg.strip().splitlines()[-1]})"
+                           + (f"; IDAS says: {said}" if said else ""),
                            t, w, d, self.u_chunk, exc)
 
     def _first_bad_selection(self, pts, W, d, threshold=0.2):

@@ -217,3 +217,32 @@ def test_prismatic_axis_flange_with_translational_spring():
     omega = math.sqrt(50.0 / 2.0)
     s_eq = -2.0 * G / 50.0
     assert np.max(np.abs(res["slide.s"] - s_eq * (1 - np.cos(omega * res.t)))) < 1e-7
+
+
+def test_free_motion_joint_equals_free_body():
+    from vlvl.multibody import FreeMotion
+    start = dict(r=[0.1, 0.2, 0.3], v=[1.0, 2.0, 0.0], ang=[0.2, -0.1, 0.4], w=[0.5, 1.5, -0.3])
+    inertia = dict(I_11=0.1, I_22=0.2, I_33=0.3, I_21=0.01)
+
+    class ViaJoint(vl.Component):
+        def __init__(self, **kw):
+            super().__init__(**kw)
+            self.world = World()
+            self.fm = FreeMotion(r_rel_a_start=start["r"], v_rel_a_start=start["v"], angles_start=start["ang"],
+                                 w_rel_a_start=start["w"])
+            self.body = Body(m=2.0, r_CM=[0.1, 0.0, 0.0], **inertia)
+            self.connect(self.world.frame_b, self.fm.frame_a)
+            self.connect(self.fm.frame_b, self.body.frame_a)
+
+    class Free(vl.Component):
+        def __init__(self, **kw):
+            super().__init__(**kw)
+            self.world = World()
+            self.body = Body(m=2.0, r_CM=[0.1, 0.0, 0.0], free=True, r_0_start=start["r"], v_0_start=start["v"],
+                             angles_start=start["ang"], w_0_start=start["w"], **inertia)
+
+    _, a = run(ViaJoint())
+    _, b = run(Free())
+    assert np.max(np.abs(a["body.frame_a.r_0"] - b["body.frame_a.r_0"])) < 1e-8
+    assert np.max(np.abs(a["body.frame_a.R"] - b["body.frame_a.R"])) < 1e-8
+    assert np.max(np.abs(a["fm.w_rel_a"] - np.einsum("kji,kj->ki", a["body.frame_a.R"], a["body.w_a"]))) < 1e-10

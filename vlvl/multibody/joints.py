@@ -252,7 +252,8 @@ class FreeMotion(Component):
     States: ``r_rel_a`` and ``v_rel_a`` (position and velocity of frame_b relative to frame_a,
     resolved in frame_a; the velocity is the derivative of the frame_a components), the relative
     quaternion ``Q`` (Q[4] real part; see ``quaternions``) and ``w_rel_b`` (relative
-    angular velocity resolved in frame_b). It transmits no force or torque.
+    angular velocity resolved in frame_b; ``w_rel_a`` is the same vector resolved in frame_a). It
+    transmits no force or torque.
 
     Ports
     -----
@@ -281,6 +282,7 @@ class FreeMotion(Component):
     Q = Variable(unit="1", shape=(4,), description="Quaternion of frame_b relative to frame_a")
     w_rel_b = Variable(unit="rad/s", shape=(3,), description="Relative angular velocity resolved in frame_b")
     z_rel_b = Variable(unit="rad/s2", shape=(3,), description="der(w_rel_b)")
+    w_rel_a = Variable(unit="rad/s", shape=(3,), description="Relative angular velocity resolved in frame_a")
 
     def __init__(self, **kw):
         super().__init__(**kw)
@@ -296,6 +298,7 @@ class FreeMotion(Component):
         self.eq(self.a_rel_a, self.der(self.v_rel_a))
         R_rel = quaternion_kinematics(self, Q, self.w_rel_b, self.quaternions)
         self.eq(self.z_rel_b, self.der(self.w_rel_b))
+        self.eq(self.w_rel_a, R_rel.T @ self.w_rel_b)
         set_kinematics(self, self.frame_b, propagate(self.frame_a, self.r_rel_a, self.v_rel_a, self.a_rel_a,
                                                      R_rel, self.w_rel_b, self.z_rel_b))
         self.eq(self.frame_b.f, ca.SX.zeros(3))

@@ -241,3 +241,38 @@ def test_energy_of_fourbar2():
     root = mod.build()
     res = vlvl.compile(root).simulate(t_end=5.0, dt_out=0.01, **TOL)
     assert _rel_drift(energy(res, root)) < 1e-6
+
+
+class Fourbar1SphericalCut(vl.Component):
+    """The mechanism of Fourbar1Cut with the three torque-free revolutes at b1 replaced by a spherical cut."""
+
+    def __init__(self, **kw):
+        super().__init__(**kw)
+        self.world = World()
+        self.j1 = Revolute(n=[1.0, 0.0, 0.0], phi=vl.Start(0.0, fixed=True), w=vl.Start(5.235987755982989, fixed=True))
+        self.j2 = Prismatic(n=[1.0, 0.0, 0.0], s=vl.Start(-0.2, fixed=False), dependent=True)
+        self.b0 = FixedTranslation(r=[1.2, 0.0, 0.0])
+        self.b1 = BodyCylinder(r=[0.0, 0.5, 0.1], diameter=0.05)
+        self.b2 = BodyCylinder(r=[0.0, 0.2, 0.0], diameter=0.05)
+        self.b3 = BodyCylinder(r=[-1.0, 0.3, 0.1], diameter=0.05)
+        self.rev = Revolute(n=[0.0, 1.0, 0.0], dependent=True)
+        self.rev1 = Revolute(n=[0.0, 0.0, 1.0], dependent=True)
+        self.cut = CutJoint(orientation=False)
+        self.connect(self.world.frame_b, self.j1.frame_a, self.b0.frame_a)
+        self.connect(self.b0.frame_b, self.j2.frame_a)
+        self.connect(self.j2.frame_b, self.b2.frame_a)
+        self.connect(self.j1.frame_b, self.b1.frame_a)
+        self.connect(self.b2.frame_b, self.rev.frame_a)
+        self.connect(self.rev.frame_b, self.rev1.frame_a)
+        self.connect(self.rev1.frame_b, self.b3.frame_a)
+        self.connect(self.b1.frame_b, self.cut.frame_a)
+        self.connect(self.cut.frame_b, self.b3.frame_b)
+
+
+def test_spherical_cut_equals_three_revolutes_and_full_cut():
+    _, m1, r1 = _run(Fourbar1Cut, 2.0)
+    root, m2, r2 = _run(Fourbar1SphericalCut, 2.0)
+    assert len(m2.reduced.equations) < len(m1.reduced.equations)
+    assert np.max(np.abs(r1["j1.phi"] - r2["j1.phi"])) < 1e-6
+    assert np.max(np.abs(r2["cut.frame_b.r_0"] - r2["cut.frame_a.r_0"])) < 1e-8
+    assert _rel_drift(energy(r2, root)) < 1e-6

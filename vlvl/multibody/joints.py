@@ -577,28 +577,34 @@ class JointSSP(Component):
 
 
 class CutJoint(Component):
-    """General loop-closing cut: frame_b coincides with frame_a (six constraints).
+    """General loop-closing cut: frame_b coincides with frame_a (six constraints), or with
+    ``orientation=False`` only their origins coincide (a spherical cut, three constraints).
 
-    Writes the position constraints (``r_b - r_a = 0`` and the skew part of ``R_b R_a'``), their
-    exact first and second time derivatives, and transmits the constraint force and torque
-    ``f_c``, ``t_c`` (resolved in frame_a). Six joint coordinates of the loop must be marked
-    ``dependent=True``; the loop is then an index-1 DAE with the constraints holding exactly.
-    Use it for spatial loops; a planar loop has only three independent constraints (use an
-    analytic assembly such as :class:`JointRRP` or a :class:`UniversalSpherical` rod instead).
+    Writes the position constraints (``r_b - r_a = 0`` and, with ``orientation``, the skew part of
+    ``R_b R_a'``), their exact first and second time derivatives, and transmits the constraint force
+    ``f_c`` (and torque ``t_c``), resolved in frame_a. As many joint coordinates of the loop as there
+    are constraints must be marked ``dependent=True``; the loop is then an index-1 DAE with the
+    constraints holding exactly. A planar loop has only three independent constraints of the six:
+    use a spherical cut, a rod or an analytic assembly (:class:`JointRRP`) there.
 
     Ports
     -----
     frame_a, frame_b : Frame
+    Parameters
+    ----------
+    orientation : bool (structural)
+        Also constrain the relative orientation (default); False gives a spherical cut.
     Variables
     ---------
     f_c : N
         Constraint force on frame_a's side, resolved in frame_a.
     t_c : N.m
-        Constraint torque on frame_a's side, resolved in frame_a.
+        Constraint torque on frame_a's side, resolved in frame_a (zero for a spherical cut).
     """
 
     frame_a = Port(Frame_a)
     frame_b = Port(Frame_b)
+    orientation = Parameter(True, structural=True, description="Constrain the relative orientation too")
     f_c = Variable(unit="N", shape=(3,), description="Constraint force resolved in frame_a")
     t_c = Variable(unit="N.m", shape=(3,), description="Constraint torque resolved in frame_a")
 
@@ -606,7 +612,10 @@ class CutJoint(Component):
         fa, fb = self.frame_a, self.frame_b
         R_rel = fb.R @ fa.R.T
         _constraint_levels(self, fb.r_0 - fa.r_0, (fa, fb), "cut position")
-        _constraint_levels(self, vex(R_rel), (fa, fb), "cut orientation")
+        if self.orientation:
+            _constraint_levels(self, vex(R_rel), (fa, fb), "cut orientation")
+        else:
+            self.eq(self.t_c, ca.SX.zeros(3))
         self.eq(fa.f, self.f_c)
         self.eq(fa.t, self.t_c)
         self.eq(fb.f, -(R_rel @ self.f_c))

@@ -45,12 +45,12 @@ typedef struct {
     casadi_int *iw;
     casadi_real *rw;
     /* scratch for linear algebra and the integrator */
-    double *A, *B, *C, *vec, *jnz;
+    double *A, *B, *C, *J, *vec, *jnz;
     int *piv;
     double h;               /* CS: current internal step */
     double next_event_time;
     int next_event_defined;
-    long n_events, n_steps, n_rejected;
+    long n_events, n_steps, n_rejected, n_newton_fail, n_rhs, n_jac;
 } Inst;
 
 /* ------------------------------------------------------------------ logging */
@@ -190,6 +190,7 @@ static int solve_z(Inst *c, const double *x, double *z, double t) {
 
 /* right-hand side f(x, t) with z solved (z warm-started from c->z and updated) */
 static int rhs(Inst *c, const double *x, double t, double *xdot) {
+    c->n_rhs++;
     if (solve_z(c, x, c->z, t)) return -1;
     if (call6(c, F_DERIV, x, c->z, t, xdot, NULL, NULL, NULL)) return -1;
     return 0;
@@ -396,7 +397,7 @@ static void set_defaults(Inst *c) {
     c->tol = VLVL_DEFAULT_TOL; c->tol_defined = 0;
     c->dirty = 1; c->h = 0.0;
     c->next_event_defined = 0;
-    c->n_events = c->n_steps = c->n_rejected = 0;
+    c->n_events = c->n_steps = c->n_rejected = c->n_newton_fail = c->n_rhs = c->n_jac = 0;
     c->state = ST_INSTANTIATED;
 }
 
@@ -440,59 +441,75 @@ static double wrms(const double *e, const double *y0, const double *y1, double r
     return NX ? sqrt(s / NX) : 0.0;
 }
 
-/* one step of size h from (t, x0) with f0 = f(t, x0) and M = LU(I - h d J); result x1, error norm *err.
- * returns 0 on success, -1 if Newton fails */
+/* one step of size h from (t, x0) with f0 = f(t, x0) and M = LU(I - h d J) (J possibly from an earlier
+ * point: simplified Newton). Result x1, f1 = f(t + h, x1), error norm *err, Newton rate *rate.
+ * Stage derivatives of the implicit stages are taken from the Newton solution, k = (Z - rhs) / (h d).
+ * Returns 0 on success, -1 if Newton fails. */
 static int trbdf2_step(Inst *c, double t, const double *x0, const double *f0, double h, const double *M,
-                       const int *piv, double *x1, double *err, double rtol, double atol) {
+                       const int *piv, double *x1, double *f1, double *err, double *rate, double rtol,
+                       double atol) {
 #if NX > 0
-    double Zs[NX], rhs_[NX], k2[NX], k3[NX], dz[NX], fz[NX], e[NX];
+    double Zs[NX], rhs_[NX], k2[NX], dz[NX], fz[NX], e[NX];
     double z_save[MAX1(NZ)];
+    const double kappa = fmax(10 * 2.2e-16 / rtol, fmin(0.03, sqrt(rtol)));
     int stage, i, it;
+    *rate = 0.0;
     memcpy(z_save, c->z, sizeof z_save);
     for (stage = 0; stage < 2; stage++) {
         double ts = stage == 0 ? t + TRB_G * h : t + h;
-        double prev = INFINITY;
+        double prev = 0.0;
+        int ok = 0;
         for (i = 0; i < NX; i++) {
             rhs_[i] = stage == 0 ? x0[i] + h * TRB_D * f0[i] : x0[i] + h * TRB_W * (f0[i] + k2[i]);
+            /* predictor: linear extrapolation along f0 (stage 1), the quadratic through x0, Z1 (stage 2) */
             Zs[i] = stage == 0 ? x0[i] + TRB_G * h * f0[i] : x0[i] + h * (f0[i] + k2[i]) * 0.5;
         }
-        for (it = 0; it < 12; it++) {
+        for (it = 0; it < 10; it++) {
             double nd;
-            if (rhs(c, Zs, ts, fz)) { memcpy(c->z, z_save, sizeof z_save); return -1; }
+            if (rhs(c, Zs, ts, fz)) break;
             for (i = 0; i < NX; i++) dz[i] = -(Zs[i] - rhs_[i] - h * TRB_D * fz[i]);
             lu_solve(NX, M, piv, dz);
             for (i = 0; i < NX; i++) Zs[i] += dz[i];
             nd = wrms(dz, Zs, x0, rtol, atol);
-            if (!isfinite(nd) || (it > 1 && nd > 0.9 * prev && nd > 1e-3)) { memcpy(c->z, z_save, sizeof z_save); return -1; }
+            if (!isfinite(nd)) break;
+            if (it > 0) {
+                double th = nd / prev;
+                if (th >= 0.99) break;
+                if (th > *rate) *rate = th;
+                if (nd * th / (1.0 - th) < kappa) { ok = 1; break; }
+            } else if (nd < 1e-2 * kappa) {
+                ok = 1;
+                break;
+            }
             prev = nd;
-            if (nd < 1e-3) break;
         }
-        if (it == 12) { memcpy(c->z, z_save, sizeof z_save); return -1; }
-        if (rhs(c, Zs, ts, stage == 0 ? k2 : k3)) { memcpy(c->z, z_save, sizeof z_save); return -1; }
-        if (stage == 0) memcpy(x1, Zs, sizeof(double) * NX);   /* keep stage value temporarily */
+        if (!ok) { memcpy(c->z, z_save, sizeof z_save); return -1; }
+        if (stage == 0)
+            for (i = 0; i < NX; i++) k2[i] = (Zs[i] - rhs_[i]) / (h * TRB_D);
     }
-    /* y1 = stage 3 (stiffly accurate); error = h * sum (b - bhat)_i k_i, filtered */
+    memcpy(x1, Zs, sizeof(double) * NX);        /* stiffly accurate: y1 = last stage */
+    if (rhs(c, x1, t + h, f1)) { memcpy(c->z, z_save, sizeof z_save); return -1; }
+    /* error = h * sum (b - bhat)_i k_i (k3 = f1), filtered by (I - h d J)^-1 (Hosea & Shampine) */
     for (i = 0; i < NX; i++) {
-        double b1 = TRB_W, b2 = TRB_W, b3 = TRB_D;
-        double c1 = (1.0 - TRB_W) / 3.0, c2 = (3.0 * TRB_W + 1.0) / 3.0, c3 = TRB_D / 3.0;
-        e[i] = h * ((b1 - c1) * f0[i] + (b2 - c2) * k2[i] + (b3 - c3) * k3[i]);
-        x1[i] = Zs[i];
+        const double c1 = (1.0 - TRB_W) / 3.0, c2 = (3.0 * TRB_W + 1.0) / 3.0, c3 = TRB_D / 3.0;
+        e[i] = h * ((TRB_W - c1) * f0[i] + (TRB_W - c2) * k2[i] + (TRB_D - c3) * f1[i]);
     }
     lu_solve(NX, M, piv, e);
     *err = wrms(e, x0, x1, rtol, atol);
     return 0;
 #else
-    (void)c; (void)t; (void)x0; (void)f0; (void)h; (void)M; (void)piv; (void)x1; (void)rtol; (void)atol;
+    (void)c; (void)t; (void)x0; (void)f0; (void)h; (void)M; (void)piv; (void)x1; (void)f1; (void)rtol; (void)atol;
     *err = 0.0;
+    *rate = 0.0;
     return 0;
 #endif
 }
 
-static int build_iteration_matrix(Inst *c, double t, const double *x, double h, double *M, int *piv) {
+/* M = LU(I - h d J) from the Jacobian J */
+static int iteration_matrix(const double *J, double h, double *M, int *piv) {
     int i;
     if (NX == 0) return 0;
-    if (jac_total(c, x, t, M)) return -1;
-    for (i = 0; i < NX * NX; i++) M[i] *= -h * TRB_D;
+    for (i = 0; i < NX * NX; i++) M[i] = -h * TRB_D * J[i];
     for (i = 0; i < NX; i++) M[i + i * NX] += 1.0;
     return lu_factor(NX, M, piv);
 }
@@ -516,31 +533,57 @@ static int changed_relations(Inst *c, const double *g, double *newval) {
     return n;
 }
 
+/* Integrate from c->t to t_end: TR-BDF2 with error control, simplified Newton with the Jacobian kept
+ * while it converges fast, event location (secant steps alternating with bisection on the step size,
+ * to 1e-13 relative) and the event iteration at every relation change. */
 static fmi2Status do_step(Inst *c, double t_end) {
-    double rtol = c->tol, atol = c->tol * 1e-3;
-    double *M = c->A;
+    const double rtol = c->tol, atol = c->tol * 1e-3;
+    double *M = c->A, *J = c->J;
     int *piv = c->piv + MAX1(NZ);
-    double f0[MAX1(NX)], x1[MAX1(NX)], g1[MAX1(NR)], forced[MAX1(NR)], xa[MAX1(NX)];
-    int have_M = 0, fails = 0;
+    double f0[MAX1(NX)], x1[MAX1(NX)], f1[MAX1(NX)], g1[MAX1(NR)], forced[MAX1(NR)], xa[MAX1(NX)], fa[MAX1(NX)];
+    int have_J = 0, have_M = 0, have_f0 = 0, fails = 0;
     double hM = 0.0;
-    if (c->h <= 0.0) c->h = fmin(t_end - c->t, 1e-4 * fmax(1.0, fabs(t_end - c->t_start)));
+    const double span = fmax(1.0, fabs(t_end - c->t_start));
+    if (c->h <= 0.0) c->h = fmin(t_end - c->t, 1e-4 * span);
     while (c->t < t_end - 1e-13 * fmax(1.0, fabs(t_end))) {
-        double h = fmin(c->h, t_end - c->t), err = 0.0;
+        double h = fmin(c->h, t_end - c->t), err = 0.0, rate = 0.0;
         int last = 0;
         if (t_end - c->t - h <= 1e-13 * fmax(1.0, fabs(t_end))) { h = t_end - c->t; last = 1; }
-        if (rhs(c, c->x, c->t, f0)) return ERR(c, "t = %.17g: model evaluation failed", c->t);
+        if (!have_f0) {
+            if (rhs(c, c->x, c->t, f0)) return ERR(c, "t = %.17g: model evaluation failed", c->t);
+            have_f0 = 1;
+        }
+        if (!have_J) {
+            c->n_jac++;
+            if (jac_total(c, c->x, c->t, J)) return ERR(c, "t = %.17g: Jacobian evaluation failed", c->t);
+            have_J = 1;
+            have_M = 0;
+        }
         if (!have_M || hM != h) {
-            if (build_iteration_matrix(c, c->t, c->x, h, M, piv)) {
+            if (iteration_matrix(J, h, M, piv)) {
                 c->h = h * 0.25;
                 if (++fails > 40) return ERR(c, "t = %.17g: singular iteration matrix", c->t);
                 continue;
             }
-            have_M = 1; hM = h;
+            have_M = 1;
+            hM = h;
         }
-        if (trbdf2_step(c, c->t, c->x, f0, h, M, piv, x1, &err, rtol, atol) || !(err <= 1.0)) {
-            double fac = isfinite(err) && err > 1.0 ? fmax(0.1, 0.9 * pow(err, -1.0 / 3.0)) : 0.25;
+        if (trbdf2_step(c, c->t, c->x, f0, h, M, piv, x1, f1, &err, &rate, rtol, atol)) {
+            c->n_rejected++;
+            c->n_newton_fail++;
+            if (have_J == 1) {            /* a fresh Jacobian did not help: smaller step */
+                c->h = h * 0.25;
+                have_M = 0;
+            } else {
+                have_J = 0;               /* retry with a fresh Jacobian */
+            }
+            if (++fails > 60 || c->h < 1e-14 * fmax(1.0, fabs(c->t)))
+                return ERR(c, "t = %.17g: Newton does not converge (step %.3g)", c->t, c->h);
+            continue;
+        }
+        if (!(err <= 1.0)) {
+            double fac = isfinite(err) ? fmax(0.1, 0.8 * pow(err, -1.0 / 3.0)) : 0.1;
             c->h = h * fac;
-            have_M = 0;
             c->n_rejected++;
             if (++fails > 60 || c->h < 1e-14 * fmax(1.0, fabs(c->t)))
                 return ERR(c, "t = %.17g: the integrator cannot reduce the error (step %.3g)", c->t, c->h);
@@ -551,43 +594,35 @@ static fmi2Status do_step(Inst *c, double t_end) {
         if (NR > 0) {
             if (indicators_at(c, c->t + h, x1, g1)) return ERR(c, "t = %.17g: indicator evaluation failed", c->t);
             if (changed_relations(c, g1, forced)) {
-                /* localize: bracket (a, b] in step size from c->t, secant steps alternating with bisection */
                 double a = 0.0, b = h, ga[MAX1(NR)], gb[MAX1(NR)], xb[MAX1(NX)], fb[MAX1(NR)];
                 int k, i;
-                double gi0[MAX1(NR)];
-                if (indicators_at(c, c->t, c->x, gi0)) return ERR(c, "indicator evaluation failed");
-                memcpy(ga, gi0, sizeof ga);
+                if (indicators_at(c, c->t, c->x, ga)) return ERR(c, "indicator evaluation failed");
                 memcpy(gb, g1, sizeof gb);
                 memcpy(xb, x1, sizeof xb);
                 memcpy(fb, forced, sizeof fb);
+                if (jac_total(c, c->x, c->t, J)) return ERR(c, "Jacobian evaluation failed");
                 for (k = 0; k < 200 && b - a > 1e-13 * fmax(1.0, fabs(c->t + b)); k++) {
-                    double tau = 0.5 * (a + b), e2;
+                    double tau = 0.5 * (a + b), e2, r2, gt[MAX1(NR)], ft[MAX1(NR)];
                     if (k % 2 == 0) {   /* secant on the earliest crossing estimate */
                         double best = INFINITY;
                         for (i = 0; i < NR; i++) {
+                            double s;
                             if (fb[i] < 0 || ga[i] == gb[i]) continue;
-                            double s = a + (b - a) * ga[i] / (ga[i] - gb[i]);
+                            s = a + (b - a) * ga[i] / (ga[i] - gb[i]);
                             if (s < best) best = s;
                         }
-                        if (isfinite(best)) {
-                            double lo = a + 1e-3 * (b - a), hi = b - 1e-3 * (b - a);
-                            tau = fmin(fmax(best, lo), hi);
-                        }
+                        if (isfinite(best)) tau = fmin(fmax(best, a + 1e-3 * (b - a)), b - 1e-3 * (b - a));
                     }
-                    if (build_iteration_matrix(c, c->t, c->x, tau, M, piv) ||
-                        trbdf2_step(c, c->t, c->x, f0, tau, M, piv, xa, &e2, rtol, atol))
+                    if (iteration_matrix(J, tau, M, piv) ||
+                        trbdf2_step(c, c->t, c->x, f0, tau, M, piv, xa, fa, &e2, &r2, rtol, atol))
                         return ERR(c, "t = %.17g: integration failed while locating an event", c->t);
-                    {
-                        double gt[MAX1(NR)], ft[MAX1(NR)];
-                        if (indicators_at(c, c->t + tau, xa, gt)) return ERR(c, "indicator evaluation failed");
-                        if (changed_relations(c, gt, ft)) {
-                            b = tau; memcpy(gb, gt, sizeof gb); memcpy(xb, xa, sizeof xb); memcpy(fb, ft, sizeof fb);
-                        } else {
-                            a = tau; memcpy(ga, gt, sizeof ga);
-                        }
+                    if (indicators_at(c, c->t + tau, xa, gt)) return ERR(c, "indicator evaluation failed");
+                    if (changed_relations(c, gt, ft)) {
+                        b = tau; memcpy(gb, gt, sizeof gb); memcpy(xb, xa, sizeof xb); memcpy(fb, ft, sizeof fb);
+                    } else {
+                        a = tau; memcpy(ga, gt, sizeof ga);
                     }
                 }
-                have_M = 0;
                 c->t += b;
                 memcpy(c->x, xb, sizeof(double) * NX);
                 c->n_steps++;
@@ -598,20 +633,21 @@ static fmi2Status do_step(Inst *c, double t_end) {
                     s = event_iteration(c, fb, 0, &xch);
                     if (s != fmi2OK) return s;
                 }
-                c->h = fmin(c->h, fmax(1e-6 * fmax(1.0, fabs(t_end - c->t_start)), 1e-3 * c->h));
-                c->h = fmax(c->h, 1e-4 * h);
+                have_J = have_M = have_f0 = 0;
+                c->h = fmax(1e-3 * h, 1e-10 * span);     /* restart short: derivatives may jump */
                 continue;
             }
         }
         c->t = last ? t_end : c->t + h;
         memcpy(c->x, x1, sizeof(double) * NX);
+        memcpy(f0, f1, sizeof(double) * NX);          /* first same as last */
         c->n_steps++;
+        if (have_J == 1 && rate > 0.3) have_J = 0;    /* slow Newton: fresh Jacobian next step */
+        else if (have_J) have_J = 2;                  /* J is now from an earlier point */
         {
-            double fac = err > 0 ? fmin(4.0, fmax(0.2, 0.9 * pow(err, -1.0 / 3.0))) : 4.0;
+            double fac = err > 0 ? fmin(2.0, fmax(0.2, 0.85 * pow(err, -1.0 / 3.0))) : 2.0;
+            if (fac >= 1.0 && fac < 1.3) fac = 1.0;  /* keep h: the iteration matrix stays valid */
             if (!last || fac < 1.0) c->h = h * fac;
-            if (fac < 1.05 && fac > 0.9) c->h = h;   /* keep the iteration matrix */
-            else have_M = 0;
-            if (!last && c->h != h) have_M = 0;
         }
     }
     c->t = t_end;
@@ -657,6 +693,7 @@ static void free_instance(Inst *c) {
     if (c->A) fr(c->A);
     if (c->B) fr(c->B);
     if (c->C) fr(c->C);
+    if (c->J) fr(c->J);
     if (c->vec) fr(c->vec);
     if (c->piv) fr(c->piv);
     if (c->jnz) fr(c->jnz);
@@ -723,12 +760,13 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
     c->iw = (casadi_int *)zalloc(c, (size_t)sz_iw, sizeof(casadi_int));
     c->rw = (casadi_real *)zalloc(c, (size_t)sz_w, sizeof(casadi_real));
     c->A = (double *)zalloc(c, (size_t)(NX * NX), sizeof(double));
+    c->J = (double *)zalloc(c, (size_t)(NX * NX), sizeof(double));
     c->B = (double *)zalloc(c, (size_t)(2 * MAX1(NX * NZ)), sizeof(double));
     c->C = (double *)zalloc(c, (size_t)(NZ * NZ), sizeof(double));
     c->vec = (double *)zalloc(c, (size_t)(NW), sizeof(double));
     c->piv = (int *)zalloc(c, (size_t)(MAX1(NZ) + MAX1(NX)), sizeof(int));
     c->jnz = (double *)zalloc(c, (size_t)(jacx_nnz(0) + jacx_nnz(1) + jacx_nnz(2) + jacx_nnz(3)), sizeof(double));
-    if (!c->name || !c->arg || !c->res || !c->iw || !c->rw || !c->A || !c->B || !c->C || !c->vec || !c->piv || !c->jnz) {
+    if (!c->name || !c->arg || !c->res || !c->iw || !c->rw || !c->A || !c->B || !c->C || !c->J || !c->vec || !c->piv || !c->jnz) {
         free_instance(c);
         return NULL;
     }
@@ -779,8 +817,9 @@ fmi2Status fmi2ExitInitializationMode(fmi2Component comp) {
 fmi2Status fmi2Terminate(fmi2Component comp) {
     Inst *c = (Inst *)comp;
     if (!c) return fmi2Error;
-    logmsg(c, fmi2OK, "logAll", "fmi2Terminate at t = %.17g: %ld events, %ld steps, %ld rejected", c->t,
-           c->n_events, c->n_steps, c->n_rejected);
+    logmsg(c, fmi2OK, "logAll", "fmi2Terminate at t = %.17g: %ld events, %ld steps, %ld rejected "
+           "(%ld by Newton), %ld right-hand sides, %ld Jacobians", c->t, c->n_events, c->n_steps, c->n_rejected,
+           c->n_newton_fail, c->n_rhs, c->n_jac);
     c->state = ST_TERMINATED;
     return fmi2OK;
 }

@@ -1,0 +1,123 @@
+"""FMU benchmark: wall time of the exported Co-Simulation FMU under fmpy vs. ``model.simulate``.
+
+For each model the same run (same parameters, end time and output grid) is done three ways:
+
+* ``simulate``: ``model.simulate(t_end, dt_out)`` (IDAS, vlvl's event loop; rtol 1e-8 default),
+* ``fmu cs``:   ``fmpy.simulate_fmu`` of the CS FMU (embedded TR-BDF2, one ``fmi2DoStep`` per output
+  interval, tolerance ``--tol``),
+* ``fmu me``:   ``fmpy.simulate_fmu`` of the ME FMU with fmpy's CVODE (tolerance ``--tol``).
+
+The FMUs are extracted once and simulated without validation, so the timings contain the FMU
+and fmpy's stepping loop, not unzipping or XML parsing. Export times (code generation and gcc)
+are printed separately. The reported wall times are the minimum over ``--repeat`` runs; the
+error is the largest deviation from ``simulate`` on the output grid, relative to the signal's
+maximum magnitude.
+
+Usage::
+
+    python benchmarks/bench_fmu.py                      # bouncing-mass, oscillator, chain of 20
+    python benchmarks/bench_fmu.py --n 50 --repeat 5 --tol 1e-7
+    python benchmarks/bench_fmu.py --models oscillator
+"""
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+import tempfile
+import time
+import warnings
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+for p in (ROOT, os.path.join(ROOT, "examples")):
+    if p not in sys.path:
+        sys.path.insert(0, p)
+
+import numpy as np  # noqa: E402
+
+
+def _models(n):
+    from vlvl.apps.scenarios import build_model
+    out = {
+        "bouncing-mass": (lambda: build_model("bouncing-mass"), 3.0, 0.01, ["h", "v"]),
+        "oscillator": (lambda: build_model("oscillator"), 5.0, 0.01, ["mass.s", "mass.v"]),
+    }
+    try:
+        import chain
+        out["chain"] = (lambda: chain.build(n), 1.0, 0.001, [f"mass[{n}].s", "mass[1].s"])
+    except ImportError:
+        pass
+    return out
+
+
+def _best(fn, repeat):
+    best, out = np.inf, None
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        out = fn()
+        best = min(best, time.perf_counter() - t0)
+    return best, out
+
+
+def _err(r, res, names):
+    t = r["time"]
+    keep = np.r_[np.diff(t) > 0, True] & np.r_[True, np.diff(t) > 0]
+    e = 0.0
+    for n in names:
+        ref = np.interp(t[keep], res.t, res[n])
+        e = max(e, float(np.max(np.abs(r[n][keep] - ref)) / np.max(np.abs(ref))))
+    return e
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--n", type=int, default=20, help="chain length (default 20)")
+    ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--tol", type=float, default=1e-8, help="FMU integrator relative tolerance")
+    ap.add_argument("--models", default="bouncing-mass,oscillator,chain")
+    args = ap.parse_args(argv)
+    warnings.simplefilter("ignore")
+    import vlvl as vl
+    from fmpy import extract, simulate_fmu
+    from vlvl.apps.fmu import export_fmu
+
+    models = _models(args.n)
+    tmp = tempfile.mkdtemp(prefix="bench_fmu_")
+    rows = []
+    for name in args.models.split(","):
+        if name not in models:
+            print(f"skipping unknown model {name}")
+            continue
+        build, t_end, dt, names = models[name]
+        t0 = time.perf_counter()
+        m = vl.compile(build())
+        t_compile = time.perf_counter() - t0
+        m.simulate(t_end, dt)       # warm-up (integrator construction)
+        t_sim, res = _best(lambda: m.simulate(t_end, dt, event_rows=False), args.repeat)
+        line = {"model": name, "states": len(m.states()), "compile": t_compile, "simulate": t_sim}
+        for kind in ("cs", "me"):
+            t0 = time.perf_counter()
+            path = export_fmu(m, os.path.join(tmp, f"{name}_{kind}.fmu"), kind=kind, stop_time=t_end)
+            line[f"export {kind}"] = time.perf_counter() - t0
+            d = extract(path, unzipdir=os.path.join(tmp, f"{name}_{kind}"))
+            run = (lambda d=d: simulate_fmu(d, validate=False, stop_time=t_end, output_interval=dt, output=names,
+                                            relative_tolerance=args.tol))
+            t_fmu, r = _best(run, args.repeat)
+            line[f"fmu {kind}"] = t_fmu
+            line[f"err {kind}"] = _err(r, res, names)
+        rows.append(line)
+    print(f"\nFMU benchmark (fmpy, FMU tolerance {args.tol:g}; wall times are the best of {args.repeat})\n")
+    hdr = (f"{'model':<15}{'states':>7}{'simulate':>10}{'fmu cs':>10}{'cs/sim':>8}{'err cs':>10}"
+           f"{'fmu me':>10}{'me/sim':>8}{'err me':>10}{'export cs':>11}{'export me':>11}")
+    print(hdr)
+    print("-" * len(hdr))
+    for ln in rows:
+        print(f"{ln['model']:<15}{ln['states']:>7}{ln['simulate']:>9.3f}s{ln['fmu cs']:>9.3f}s"
+              f"{ln['fmu cs'] / ln['simulate']:>8.2f}{ln['err cs']:>10.1e}{ln['fmu me']:>9.3f}s"
+              f"{ln['fmu me'] / ln['simulate']:>8.2f}{ln['err me']:>10.1e}{ln['export cs']:>10.2f}s"
+              f"{ln['export me']:>10.2f}s")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -43,7 +43,15 @@ def _any(*xs):
 
 
 def friction_logic(comp: Component, v_rel, f0, f0_max, v_small, fwd_ok=True, bwd_ok=True):
-    """Write the MSL friction state machine on ``comp``; return the expression of ``a_relfric``.
+    """Write the MSL friction state machine on ``comp``; return ``(a_relfric, locked)`` expressions.
+
+    ``locked`` is to be used in the continuous equations instead of the discrete variable: it is
+    MSL's locked formula evaluated on the latest discrete values. Between events it equals the
+    discrete ``locked``; during the event iteration (a fixed-point iteration in vlvl, where MSL
+    tools solve the mixed system) it makes the continuous solve already see a newly stuck element
+    as locked, so that ``sa`` is the torque (force) needed to hold it when the break-away tests
+    are evaluated. Without it, an element that just stuck would be tested with the ``sa`` of the
+    sliding branch and could wrongly start to slide again.
 
     Parameters
     ----------
@@ -67,6 +75,11 @@ def friction_logic(comp: Component, v_rel, f0, f0_max, v_small, fwd_ok=True, bwd
     # The break-away tests only matter while stuck: their indicators are held at -1 otherwise, so a
     # sliding element does not raise (meaningless) events each time its acceleration passes zero.
     held = ca.logic_or(stuck, first)
+    # While locked the relative velocity is constant only up to the integration error when it is not
+    # a state (e.g. a clutch between two inertias): its sign tests are frozen then, so that this drift
+    # around zero does not chatter.
+    locked_now = _all(ca.logic_not(comp.free), ca.logic_not(_any(fwd, sf, bwd, sb, first)))
+    v_rel = ca.if_else(locked_now, 0.0, v_rel)
     exceeds = lambda x: ca.if_else(held, x, -1.0) > 0        # noqa: E731
     comp.eq(sf, _any(_all(stuck, _any(_all(exceeds(sa - f0_max), fwd_ok),
                                       _all(comp.pre(sf), exceeds(sa - f0), fwd_ok))),
@@ -74,13 +87,14 @@ def friction_logic(comp: Component, v_rel, f0, f0_max, v_small, fwd_ok=True, bwd
     comp.eq(sb, _any(_all(stuck, _any(_all(exceeds(-f0_max - sa), bwd_ok),
                                       _all(comp.pre(sb), exceeds(-f0 - sa), bwd_ok))),
                      _all(fwd, v_rel < -v_small), _all(first, v_rel < 0)))
-    comp.eq(comp.locked, _all(ca.logic_not(comp.free), ca.logic_not(_any(fwd, sf, bwd, sb))))
+    comp.eq(comp.locked, locked_now)
     forward = _all(_any(fwd, ca.eq(pm, FREE), sf), v_rel > 0, fwd_ok)
     backward = _all(_any(bwd, ca.eq(pm, FREE), sb), v_rel < 0, bwd_ok)
     comp.eq(comp.mode, ca.if_else(comp.free, FREE, ca.if_else(forward, FORWARD,
                                                                ca.if_else(backward, BACKWARD, STUCK))))
-    return ca.if_else(comp.locked, 0.0, ca.if_else(comp.free, sa, ca.if_else(
+    a_rel = ca.if_else(locked_now, 0.0, ca.if_else(comp.free, sa, ca.if_else(
         sf, sa - f0_max, ca.if_else(sb, sa + f0_max, ca.if_else(fwd, sa - f0_max, sa + f0_max)))))
+    return a_rel, locked_now
 
 
 def sliding_direction(comp: Component):
@@ -173,7 +187,7 @@ class MassWithStopAndFriction(PartialRigid, _FrictionStates):
         self.eq(v, self.der(s))
         self.eq(self.a, self.der(v))
         self.eq(self.free, _all(f0 <= 0, self.F_prop <= 0, s > left, s < right))
-        a_fric = friction_logic(self, v, f0, f0_max, self.v_small, fwd_ok=s < right, bwd_ok=s > left)
+        a_fric, locked = friction_logic(self, v, f0, f0_max, self.v_small, fwd_ok=s < right, bwd_ok=s > left)
         self.eq(self.a, a_fric)
         self.eq(self.m * self.a, self.flange_a.f + self.flange_b.f - self.f)
         pm_fwd = ca.eq(self.pre(self.mode), FORWARD)
@@ -181,7 +195,7 @@ class MassWithStopAndFriction(PartialRigid, _FrictionStates):
         bwd = self.F_prop * v - self.F_Coulomb - self.F_Stribeck * ca.exp(self.fexp * v)
         sliding = ca.if_else(self.startForward, self.F_prop * v + f0, ca.if_else(
             self.startBackward, self.F_prop * v - f0, ca.if_else(pm_fwd, fwd, bwd)))
-        self.eq(self.f, ca.if_else(self.locked, self.sa, ca.if_else(self.free, 0.0, sliding)))
+        self.eq(self.f, ca.if_else(locked, self.sa, ca.if_else(self.free, 0.0, sliding)))
         self.eq(self.stopped, ca.if_else(s <= left, -1, ca.if_else(s >= right, 1, 0)))
         self.when(ca.ne(self.stopped, 0),
                   self.reinit(s, ca.if_else(self.stopped < 0, left, right)), self.reinit(v, 0.0),
@@ -224,8 +238,9 @@ class SupportFriction(PartialRigid, _FrictionStates):
         self.eq(self.v, self.der(self.s))
         self.eq(self.a, self.der(self.v))
         self.eq(self.free, 0.0)
-        self.eq(self.a, friction_logic(self, self.v, f0, self.peak * f0, self.v_small))
+        a_fric, locked = friction_logic(self, self.v, f0, self.peak * f0, self.v_small)
+        self.eq(self.a, a_fric)
         self.eq(self.flange_a.f + self.flange_b.f - self.f, 0.0)
         sgn = sliding_direction(self)
         sliding = ca.if_else(sgn > 0, interp_linear(self.v, self.f_pos), -interp_linear(-self.v, self.f_pos))
-        self.eq(self.f, ca.if_else(self.locked, self.sa, sliding))
+        self.eq(self.f, ca.if_else(locked, self.sa, sliding))

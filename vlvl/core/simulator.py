@@ -38,6 +38,11 @@ from .result import Result
 _LEVELS = (1, 2, 4, 8, 16, 32, 64, 128, 256, 512, 1024)
 
 
+def _diag(v):
+    import scipy.sparse as sp
+    return sp.diags(np.asarray(v, dtype=float))
+
+
 class _captured_stderr:
     """Capture what SUNDIALS prints on file descriptor 2 during a call (kept for error messages)."""
 
@@ -125,10 +130,9 @@ class Simulation:
         # fallbacks, tried in order when a call fails: (1) skip IDACalcIC (every restart is already
         # consistent; CalcIC's line search can fail spuriously on states near zero), (2) keep algebraic
         # unknowns out of the error test (restarts where they change fast from ~0)
-        self.opts_fallbacks = (
-            tuple((k, False if k == "calc_ic" else v) for k, v in self.opts_key),
-            self.opts_key + (("suppress_algebraic", True),),
-        )
+        no_ic = tuple((k, False if k == "calc_ic" else v) for k, v in self.opts_key)
+        self.opts_fallbacks = (no_ic, self.opts_key + (("suppress_algebraic", True),),
+                               no_ic + (("suppress_algebraic", True),))
         self.cur_chunk = min(16, self.chunk)
         self.input_tol = max(1e-3 * self.rtol, 1e-13)
         # outputs
@@ -411,6 +415,20 @@ class Simulation:
                                         self.u_chunk, np.asarray(pts, dtype=float)).reshape(len(elim), n)
         return W
 
+    def _call_robust(self, t, w, d, pts):
+        """``_call`` with the IDAS option fallbacks (no shortening): used by event localization."""
+        try:
+            return self._call(t, w, d, pts)
+        except RuntimeError as exc:
+            for opts in self.opts_fallbacks:
+                try:
+                    W = self._call(t, w, d, pts, opts)
+                    self.stats["robust_calls"] += 1
+                    return W
+                except RuntimeError:
+                    pass
+            raise exc
+
     def _integrate(self, t, w, d, pts):
         """Integrate over ``pts``; on failure retry on shorter stretches. Returns (W, n_done)."""
         n = len(pts)
@@ -581,7 +599,13 @@ class Simulation:
         found = None
         pts = np.linspace(a, b, 17)[1:]
         for level in range(40):
-            W = self._call(a, wa, d, pts)
+            try:
+                W = self._call_robust(a, wa, d, pts)
+            except RuntimeError:
+                if len(pts) > 1:          # the sub-grid reaches into a region the frozen mode cannot
+                    pts = pts[:1]         # integrate: bracket with the first point only
+                    continue
+                raise
             tk = np.concatenate([[a], pts])
             Wk = np.concatenate([wa[:, None], W], axis=1)
             G, GD = self._indicators(Wk, d, tk)
@@ -654,19 +678,55 @@ class Simulation:
         return w, d
 
     def _consistent(self, t, w, d, u):
-        """Re-solve the algebraic unknowns for the given states (after reinit or mode change)."""
+        """Re-solve the algebraic unknowns for the given states (after reinit or mode change).
+
+        Damped Newton on the full residual with the states held, rows and columns equilibrated (a
+        diode bridge mixes 1e-6 ohm and 1e5 siemens). Falls back to CasADi's rootfinder.
+        """
+        import scipy.sparse.linalg as spla
+        from .initialization import _sparse
         m = self.m
-        solver = m.zsolver(self.dummies)
-        if solver is None:
-            return w
         states, algs = m._partition(self.dummies)
+        if not algs:
+            return w
+        w = w.copy()
+        scale_z = np.array([abs(m.reduced.unknowns[j].nominal or 1.0) for j in algs])
+        F = np.asarray(m.f_res(w, self.p, d, u, t)).ravel()
+        for it in range(50):
+            if not np.all(np.isfinite(F)):
+                break
+            J = _sparse(m.f_jac(w, self.p, d, u, t)).tocsc()[:, algs]
+            cs = np.maximum(scale_z, np.abs(w[algs]))
+            Jc = J @ _diag(cs)
+            rs = np.asarray(abs(Jc).max(axis=1).todense()).ravel()
+            rs = np.where(rs > 0, rs, 1.0)
+            if np.max(np.abs(F) / rs) < 1e-14:
+                return w
+            try:
+                step = spla.splu((_diag(1.0 / rs) @ Jc).tocsc()).solve(-F / rs) * cs
+            except RuntimeError:
+                break
+            base = np.linalg.norm(F / rs)
+            lam = 1.0
+            for _ in range(20):
+                wt = w.copy()
+                wt[algs] += lam * step
+                Ft = np.asarray(m.f_res(wt, self.p, d, u, t)).ravel()
+                if np.all(np.isfinite(Ft)) and np.linalg.norm(Ft / rs) < (1 - 1e-4 * lam) * base + 1e-300:
+                    break
+                lam *= 0.5
+            else:
+                break
+            w, F = wt, Ft
+            if np.max(np.abs(lam * step) / cs) < 1e-13:
+                return w
+        solver = m.zsolver(self.dummies)
         prm = np.concatenate([w[states], self.p, d, u, [t]])
         try:
             z = np.asarray(solver(w[algs], prm)).ravel()
         except RuntimeError as exc:
             self._fail("no consistent algebraic solution after the event (the new mode is singular)",
                        t, w, d, u, exc)
-        w = w.copy()
         w[algs] = z
         return w
 

@@ -246,3 +246,32 @@ def test_free_motion_joint_equals_free_body():
     assert np.max(np.abs(a["body.frame_a.r_0"] - b["body.frame_a.r_0"])) < 1e-8
     assert np.max(np.abs(a["body.frame_a.R"] - b["body.frame_a.R"])) < 1e-8
     assert np.max(np.abs(a["fm.w_rel_a"] - np.einsum("kji,kj->ki", a["body.frame_a.R"], a["body.w_a"]))) < 1e-10
+
+
+def test_rod_frame_of_universal_spherical_is_consistent():
+    import sys
+    from pathlib import Path
+    root_dir = Path(__file__).resolve().parents[2]
+    sys.path.insert(0, str(root_dir / "examples" / "msl"))
+    import _runner
+    mod = _runner.load_example(root_dir / "examples/msl/Modelica.Mechanics.MultiBody.Examples.Loops.Fourbar2.py")
+    res = vlvl.compile(mod.build()).simulate(t_end=0.5, dt_out=1e-4, **TOL)
+    R = res["universalSpherical.frame_ia.R"]
+    w = res["universalSpherical.frame_ia.w"]
+    Ra = res["universalSpherical.frame_a.R"]
+    assert np.allclose(R[0], np.eye(3), atol=1e-12)            # reference configuration: frames parallel
+    assert max(np.max(np.abs(R[k] @ R[k].T - np.eye(3))) for k in range(len(res.t))) < 1e-9
+    # rRod_ia points along the rod; the second universal axis (fixed in frame_ia) stays normal to n1_a
+    e_rod_ia = np.array([-1.0, 0.3, 0.1]) / np.linalg.norm([-1.0, 0.3, 0.1])
+    rod = res["universalSpherical.rRod_0"]
+    assert np.max(np.abs(np.einsum("kji,j->ki", R, e_rod_ia) - rod / np.linalg.norm(rod, axis=1)[:, None])) < 1e-9
+    e2_ia = np.cross([0.0, 1.0, 0.0], e_rod_ia)
+    e2_ia /= np.linalg.norm(e2_ia)
+    n1_0 = np.einsum("kji,j->ki", Ra, [0.0, 1.0, 0.0])
+    e2_0 = np.einsum("kji,j->ki", R, e2_ia)
+    assert np.max(np.abs(np.sum(n1_0 * e2_0, axis=1))) < 1e-9
+    # angular velocity of the rod frame matches -dR/dt R' (central differences)
+    k = len(res.t) // 2
+    dR = (R[k + 1] - R[k - 1]) / (res.t[k + 1] - res.t[k - 1])
+    W = -dR @ R[k].T
+    assert np.allclose([W[2, 1], W[0, 2], W[1, 0]], w[k], atol=1e-5)

@@ -133,6 +133,7 @@ class Simulation:
         no_ic = tuple((k, False if k == "calc_ic" else v) for k, v in self.opts_key)
         self.opts_fallbacks = (no_ic, self.opts_key + (("suppress_algebraic", True),),
                                no_ic + (("suppress_algebraic", True),))
+        self._opts_order = [self.opts_key, *self.opts_fallbacks]
         self.cur_chunk = min(16, self.chunk)
         self.input_tol = max(1e-3 * self.rtol, 1e-13)
         # outputs
@@ -416,33 +417,32 @@ class Simulation:
         return W
 
     def _call_robust(self, t, w, d, pts):
-        """``_call`` with the IDAS option fallbacks (no shortening): used by event localization."""
-        try:
-            return self._call(t, w, d, pts)
-        except RuntimeError as exc:
-            for opts in self.opts_fallbacks:
-                try:
-                    W = self._call(t, w, d, pts, opts)
-                    self.stats["robust_calls"] += 1
-                    return W
-                except RuntimeError:
-                    pass
-            raise exc
+        """``_call`` trying the IDAS option sets in order, the last successful one first (sticky).
+
+        A failed attempt can cost up to ``max_num_steps`` steps, so a model that needs a fallback
+        (stiff switching with algebraic unknowns) should not pay for the failing default every call.
+        """
+        err = None
+        for k, opts in enumerate(self._opts_order):
+            try:
+                W = self._call(t, w, d, pts, opts)
+            except RuntimeError as exc:
+                err = err or exc
+                continue
+            if k:
+                self._opts_order.insert(0, self._opts_order.pop(k))
+            if opts is not self.opts_key:
+                self.stats["robust_calls"] += 1
+            return W
+        raise err
 
     def _integrate(self, t, w, d, pts):
         """Integrate over ``pts``; on failure retry on shorter stretches. Returns (W, n_done)."""
         n = len(pts)
         while True:
             try:
-                return self._call(t, w, d, pts[:n]), n
+                return self._call_robust(t, w, d, pts[:n]), n
             except RuntimeError as exc:
-                for opts in self.opts_fallbacks:
-                    try:
-                        W = self._call(t, w, d, pts[:n], opts)
-                        self.stats["robust_calls"] += 1
-                        return W, n
-                    except RuntimeError:
-                        pass
                 if n > 1:
                     # an event or a degenerate state selection inside may have broken the stretch
                     n = max(k for k in _LEVELS if k < n)

@@ -4,9 +4,10 @@ The references live in ``../shared/refdata/msl/<ModelName>/`` (CSV with a quoted
 ``comparisonSignals.txt``, ``creation.txt``). A signal passes when every reference sample lies in
 a tube around the vlvl result:
 
-* value direction: ``|y(t_k) - r_k| <= tol * scale``, with ``scale`` the larger of the signal's
-  range and its largest magnitude (so signals crossing zero are scaled by their range), plus
-  1e-12 absolute for signals that are identically zero;
+* value direction: ``|y(t_k) - r_k| <= tol * scale + floor``, with ``scale`` the larger of the
+  signal's range and its largest magnitude (so signals crossing zero are scaled by their range)
+  and ``floor`` one tenth of the reference tool's integration tolerance: a reference cannot resolve
+  values below its own tolerance (a physically zero rate that Dymola reports as 2e-8 noise);
 * time direction: within two reference intervals of an event instant of the reference (rows that
   repeat a time), the best match within that window counts, as in CSV-compare's tube mode.
 
@@ -96,7 +97,7 @@ def _unique_right(t, y):
     return t[keep], y[keep]
 
 
-def compare_signal(t_res, y_res, t_ref, r, name, tol=TOLERANCE) -> SignalComparison:
+def compare_signal(t_res, y_res, t_ref, r, name, tol=TOLERANCE, floor=1e-12) -> SignalComparison:
     t_res, y_res = _unique_right(np.asarray(t_res, float), np.asarray(y_res, float))
     dup = np.concatenate([np.diff(t_ref) <= 0, [False]])
     events = t_ref[dup]
@@ -111,7 +112,7 @@ def compare_signal(t_res, y_res, t_ref, r, name, tol=TOLERANCE) -> SignalCompari
         for k in np.flatnonzero(near):
             window = np.linspace(tk[k] - 2 * h, tk[k] + 2 * h, 9)
             dev[k] = min(dev[k], float(np.min(np.abs(np.interp(window, t_res, y_res) - rk[k]))))
-    rel = dev / (scale + 1e-12 / tol)         # pass iff rel <= tol (absolute floor 1e-12 included)
+    rel = dev / (scale + floor / tol)         # pass iff rel <= tol (absolute floor included)
     worst = int(np.argmax(rel)) if rel.size else 0
     ok = bool(np.all(rel <= tol))
     return SignalComparison(name, float(rel[worst]) if rel.size else 0.0, tol, ok,
@@ -126,7 +127,8 @@ def compare(result, reference: Reference, tol=TOLERANCE, rename=None) -> list[Si
     out = []
     for name in reference.compared:
         ours = (rename or {}).get(name, name)
-        out.append(compare_signal(result.t, result[ours], reference.t, reference.signals[name], name, tol))
+        out.append(compare_signal(result.t, result[ours], reference.t, reference.signals[name], name, tol,
+                                  floor=max(0.1 * reference.tolerance, 1e-12)))
     return out
 
 

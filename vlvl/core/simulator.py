@@ -375,6 +375,16 @@ class Simulation:
         else:
             ratios = dts[1:] / dts[:-1]
         small = dts[-1] < 1e-4 * (self.t1 - self.t0)
+        if np.all(dts < 1e-7 * (self.t1 - self.t0)) and not (np.all(ratios < 0.98) and small):
+            # chattering: a relation switching back and forth at a resolution-limited pace
+            res = self._result(partial=True)
+            self.progress.close()
+            what = self.events[-1][1] if self.events else "events"
+            raise ZenoError(
+                f"simulation of {self.m.name} stopped at t = {te:.9g} s: chattering, {len(hist)} events of one "
+                f"source within {hist[-1] - hist[0]:.3g} s (the model switches back and forth, e.g. a stick/slip "
+                f"or contact decision without hysteresis); last event: {what}",
+                time=te, component=what.split(":")[0], result=res)
         if (np.all(ratios < 0.98) and small) or np.all(dts < 1e-12 * max(1.0, abs(te))):
             r = float(np.exp(np.mean(np.log(np.maximum(ratios, 1e-300)))))
             t_acc = te + dts[-1] * r / (1 - r) if r < 1 else te

@@ -22,6 +22,7 @@ class IdealGear(PartialSupport):
         Transmission ratio (flange_a.phi/flange_b.phi).
     """
 
+    partial = False
     flange_a = Port(Flange, "Flange of left shaft")
     flange_b = Port(Flange, "Flange of right shaft")
     ratio = Parameter(1.0, unit="1", description="Transmission ratio (flange_a.phi/flange_b.phi)")

@@ -37,6 +37,7 @@ class SpeedDependentFrictionLoss(PartialSupport):
         Shaft angle against support. w : rad/s speed. tau : N.m torque on the shaft. lossPower : W.
     """
 
+    partial = False
     flange = Port(Flange, "Shaft flange")
     PRef = Parameter(0.0, unit="W", min=0.0, description="Reference friction losses at wRef")
     wRef = Parameter(1.0, unit="rad/s", min=1e-15, description="Reference angular velocity that the PRef refer to")

@@ -659,10 +659,17 @@ class Simulation:
             self._record(t, w, d, u)
         r = self._rel_from_g(np.asarray(m.f_ind(w, self.p, d, u, t)).ravel(), r, crossed)
         fired_any = []
+        frozen = set(crossed)        # the crossing relations keep the side they crossed to
         for it in range(100):
             self.stats["event_iterations"] += 1
             dd = self._d(dv, r, c)
             w = self._consistent(t, w, dd, u)
+            # relations at the new continuous solution, before the discrete equations use them
+            r_now = self._rel_from_g(np.asarray(m.f_ind(w, self.p, dd, u, t)).ravel(), r,
+                                     {i: r[i] for i in frozen})
+            if not np.array_equal(r_now, r):
+                r = r_now
+                continue
             dv_new, cond, fire, w_new = [np.asarray(x).ravel() for x in m.f_event(w, self.p, dd, u, t)]
             if np.any(fire):
                 fired_any += [m.flat.whens[j].component or "(root)" for j in np.flatnonzero(fire)]

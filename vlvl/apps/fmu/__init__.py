@@ -40,7 +40,7 @@ def _identifier(name: str) -> str:
 
 def export_fmu(model, path, fmi_version: str = "2.0", kind: str = "cs", *, model_identifier: str | None = None,
                start_time: float = 0.0, stop_time: float = 1.0, tolerance: float = 1e-6,
-               step_size: float | None = None, keep_sources: str | None = None) -> str:
+               step_size: float | None = None, cs_method: str = "auto", keep_sources: str | None = None) -> str:
     """Export ``model`` (a compiled :class:`vlvl.Model`) as an FMI 2.0 FMU at ``path``.
 
     Parameters
@@ -54,6 +54,9 @@ def export_fmu(model, path, fmi_version: str = "2.0", kind: str = "cs", *, model
     start_time, stop_time, tolerance, step_size
         DefaultExperiment; ``tolerance`` is also the CS integrator's relative tolerance unless the
         importer sets one with ``fmi2SetupExperiment``.
+    cs_method : "auto", "radau5" or "trbdf2"
+        Co-Simulation integrator: 3-stage Radau IIA (order 5, full 3n Newton system) or TR-BDF2
+        (order 2, n x n systems). "auto" takes Radau IIA up to 60 states.
     keep_sources : str, optional
         Directory to copy the generated sources to (for inspection).
 
@@ -68,6 +71,8 @@ def export_fmu(model, path, fmi_version: str = "2.0", kind: str = "cs", *, model
     kind = str(kind).lower()
     if kind not in ("cs", "me"):
         raise FmuExportError(f"kind must be 'cs' or 'me', not {kind!r}")
+    if cs_method not in ("auto", "radau5", "trbdf2"):
+        raise FmuExportError(f"cs_method must be 'auto', 'radau5' or 'trbdf2', not {cs_method!r}")
     from ...core.simulator import Simulation
     path = Path(path)
     L = model.layout
@@ -95,7 +100,8 @@ def export_fmu(model, path, fmi_version: str = "2.0", kind: str = "cs", *, model
     fp = list(model.flat.parameters)
     sizes = {"NX": len(states), "NZ": len(zrem), "NW": len(L.w), "NP": len(L.p), "ND": L.nd, "NDV": len(L.dv),
              "NR": len(L.r), "NC": len(L.c), "NU": len(L.uin), "NY": len(model.output_names),
-             "NV": len(fns.real_input_u), "NREAL": len(reals), "NINT": len(ints), "NBOOL": len(bools)}
+             "NV": len(fns.real_input_u), "NREAL": len(reals), "NINT": len(ints), "NBOOL": len(bools),
+             "VLVL_RADAU": int(cs_method == "radau5" or (cs_method == "auto" and len(states) <= 60))}
     arrays = [
         ("int", "vlvl_states", states), ("int", "vlvl_zrem", zrem),
         ("double", "vlvl_x0", x0), ("double", "vlvl_z0", w0[zrem]), ("double", "vlvl_p0", L.p_values),

@@ -45,7 +45,8 @@ typedef struct {
     casadi_int *iw;
     casadi_real *rw;
     /* scratch for linear algebra and the integrator */
-    double *A, *B, *C, *J, *vec, *jnz;
+    double *A, *B, *C, *J, *vec, *jnz, *M3, *vec3;
+    int *piv3;
     int *piv;
     double h;               /* CS: current internal step */
     double next_event_time;
@@ -146,12 +147,14 @@ static int lu_factor(int n, double *A, int *piv) {
     return 0;
 }
 
+/* lu_factor swaps whole rows (LAPACK style), so all interchanges are applied to b before the
+ * forward substitution */
 static void lu_solve(int n, const double *A, const int *piv, double *b) {
     int i, j, k;
-    for (k = 0; k < n; k++) {
+    for (k = 0; k < n; k++)
         if (piv[k] != k) { double tmp = b[k]; b[k] = b[piv[k]]; b[piv[k]] = tmp; }
+    for (k = 0; k < n; k++)
         for (i = k + 1; i < n; i++) b[i] -= A[i + k * n] * b[k];
-    }
     for (i = n - 1; i >= 0; i--) {
         for (j = i + 1; j < n; j++) b[i] -= A[i + j * n] * b[j];
         b[i] /= A[i + i * n];
@@ -474,6 +477,7 @@ static int trbdf2_step(Inst *c, double t, const double *x0, const double *f0, do
             if (!isfinite(nd)) break;
             if (it > 0) {
                 double th = nd / prev;
+                if (th >= 0.99 && nd < kappa) { ok = 1; break; }   /* stagnating at round-off */
                 if (th >= 0.99) break;
                 if (th > *rate) *rate = th;
                 if (nd * th / (1.0 - th) < kappa) { ok = 1; break; }
@@ -514,6 +518,129 @@ static int iteration_matrix(const double *J, double h, double *M, int *piv) {
     return lu_factor(NX, M, piv);
 }
 
+#ifndef VLVL_RADAU
+#define VLVL_RADAU 0
+#endif
+
+#if VLVL_RADAU
+/* Radau IIA, 3 stages (order 5, L-stable, stiffly accurate), simplified Newton on the full 3n
+ * system (I - h A (x) J) dZ = -G, embedded error estimate of Hairer & Wanner (RADAU5):
+ * err = (I - g0 h J)^-1 (g0 h f0 + g0 sum dd_i Z_i), refined once through f for stiff problems. */
+#define RAD_S6 2.449489742783178
+static const double RAD_C[3] = {(4.0 - RAD_S6) / 10.0, (4.0 + RAD_S6) / 10.0, 1.0};
+static const double RAD_A[3][3] = {
+    {(88.0 - 7.0 * RAD_S6) / 360.0, (296.0 - 169.0 * RAD_S6) / 1800.0, (-2.0 + 3.0 * RAD_S6) / 225.0},
+    {(296.0 + 169.0 * RAD_S6) / 1800.0, (88.0 + 7.0 * RAD_S6) / 360.0, (-2.0 - 3.0 * RAD_S6) / 225.0},
+    {(16.0 - RAD_S6) / 36.0, (16.0 + RAD_S6) / 36.0, 1.0 / 9.0}};
+static const double RAD_DD[3] = {-(13.0 + 7.0 * RAD_S6) / 3.0, (-13.0 + 7.0 * RAD_S6) / 3.0, -1.0 / 3.0};
+#define RAD_G0 0.27488882959567734   /* (6 + 81^(1/3) - 9^(1/3)) / 30: the real eigenvalue of A */
+#define ERR_EXP 0.25
+
+static int method_matrix(Inst *c, const double *J, double h) {
+    const int n = NX, N = 3 * NX;
+    int i, j, r, s;
+    double *M3 = c->M3, *E = c->A;
+    if (NX == 0) return 0;
+    for (j = 0; j < 3; j++)
+        for (s = 0; s < n; s++)
+            for (i = 0; i < 3; i++)
+                for (r = 0; r < n; r++)
+                    M3[(i * n + r) + (size_t)(j * n + s) * N] = (i == j && r == s ? 1.0 : 0.0) - h * RAD_A[i][j] * J[r + s * n];
+    if (lu_factor(N, M3, c->piv3)) return -1;
+    for (i = 0; i < n * n; i++) E[i] = -RAD_G0 * h * J[i];
+    for (i = 0; i < n; i++) E[i + i * n] += 1.0;
+    return lu_factor(n, E, c->piv + MAX1(NZ));
+}
+
+static int method_step(Inst *c, double t, const double *x0, const double *f0, double h, double *x1, double *f1,
+                       double *err, double *rate, double rtol, double atol, int careful) {
+#if NX > 0
+    const int n = NX, N = 3 * NX;
+    double *Z = c->vec3, *G = c->vec3 + N, *F = c->vec3 + 2 * N;
+    double e[NX], y[NX], cont[NX];
+    double z_save[MAX1(NZ)];
+    const double kappa = fmax(10 * 2.2e-16 / rtol, fmin(0.03, sqrt(rtol)));
+    double prev = 0.0;
+    int i, k, it, ok = 0;
+    *rate = 0.0;
+    memcpy(z_save, c->z, sizeof z_save);
+    for (i = 0; i < 3; i++)
+        for (k = 0; k < n; k++) Z[i * n + k] = RAD_C[i] * h * f0[k];
+    for (it = 0; it < 10; it++) {
+        double nd, s2 = 0.0;
+        for (i = 0; i < 3; i++) {
+            for (k = 0; k < n; k++) y[k] = x0[k] + Z[i * n + k];
+            if (rhs(c, y, t + RAD_C[i] * h, F + i * n)) goto fail;
+        }
+        for (i = 0; i < 3; i++)
+            for (k = 0; k < n; k++)
+                G[i * n + k] = -(Z[i * n + k] - h * (RAD_A[i][0] * F[k] + RAD_A[i][1] * F[n + k] + RAD_A[i][2] * F[2 * n + k]));
+        lu_solve(N, c->M3, c->piv3, G);
+        for (i = 0; i < 3; i++)
+            for (k = 0; k < n; k++) {
+                double sc, d;
+                Z[i * n + k] += G[i * n + k];
+                sc = atol + rtol * fmax(fabs(x0[k]), fabs(x0[k] + Z[i * n + k]));
+                d = G[i * n + k] / sc;
+                s2 += d * d;
+            }
+        nd = sqrt(s2 / N);
+        if (!isfinite(nd)) goto fail;
+        if (it > 0) {
+            double th = nd / prev;
+            if (th >= 0.99 && nd < kappa) { ok = 1; break; }   /* stagnating at round-off */
+            if (th >= 0.99) goto fail;
+            if (th > *rate) *rate = th;
+            if (nd * th / (1.0 - th) < kappa) { ok = 1; break; }
+        } else if (nd < 1e-2 * kappa) {
+            ok = 1;
+            break;
+        }
+        prev = nd;
+    }
+    if (!ok) goto fail;
+    for (k = 0; k < n; k++) x1[k] = x0[k] + Z[2 * n + k];
+    if (rhs(c, x1, t + h, f1)) goto fail;
+    for (k = 0; k < n; k++) {
+        double f2 = RAD_G0 * (RAD_DD[0] * Z[k] + RAD_DD[1] * Z[n + k] + RAD_DD[2] * Z[2 * n + k]);
+        cont[k] = f2;
+        e[k] = RAD_G0 * h * f0[k] + f2;
+    }
+    lu_solve(n, c->A, c->piv + MAX1(NZ), e);
+    *err = wrms(e, x0, x1, rtol, atol);
+    if (*err >= 1.0 && careful) {      /* stiff components: one more pass through f (Hairer & Wanner) */
+        double fe[NX];
+        for (k = 0; k < n; k++) y[k] = x0[k] + e[k];
+        if (rhs(c, y, t, fe) == 0) {
+            for (k = 0; k < n; k++) e[k] = RAD_G0 * h * fe[k] + cont[k];
+            lu_solve(n, c->A, c->piv + MAX1(NZ), e);
+            *err = wrms(e, x0, x1, rtol, atol);
+        }
+        if (rhs(c, x1, t + h, f1)) goto fail;   /* restore z at the step end */
+    }
+    return 0;
+fail:
+    memcpy(c->z, z_save, sizeof z_save);
+    return -1;
+#else
+    (void)c; (void)t; (void)x0; (void)f0; (void)h; (void)x1; (void)f1; (void)rtol; (void)atol; (void)careful;
+    *err = 0.0;
+    *rate = 0.0;
+    return 0;
+#endif
+}
+#else
+#define ERR_EXP (1.0 / 3.0)
+static int method_matrix(Inst *c, const double *J, double h) {
+    return iteration_matrix(J, h, c->A, c->piv + MAX1(NZ));
+}
+static int method_step(Inst *c, double t, const double *x0, const double *f0, double h, double *x1, double *f1,
+                       double *err, double *rate, double rtol, double atol, int careful) {
+    (void)careful;
+    return trbdf2_step(c, t, x0, f0, h, c->A, c->piv + MAX1(NZ), x1, f1, err, rate, rtol, atol);
+}
+#endif
+
 /* indicators at (t, x) with the current d (z solved) */
 static int indicators_at(Inst *c, double t, const double *x, double *g) {
     double *w = c->vec;
@@ -538,10 +665,9 @@ static int changed_relations(Inst *c, const double *g, double *newval) {
  * to 1e-13 relative) and the event iteration at every relation change. */
 static fmi2Status do_step(Inst *c, double t_end) {
     const double rtol = c->tol, atol = c->tol * 1e-3;
-    double *M = c->A, *J = c->J;
-    int *piv = c->piv + MAX1(NZ);
+    double *J = c->J;
     double f0[MAX1(NX)], x1[MAX1(NX)], f1[MAX1(NX)], g1[MAX1(NR)], forced[MAX1(NR)], xa[MAX1(NX)], fa[MAX1(NX)];
-    int have_J = 0, have_M = 0, have_f0 = 0, fails = 0;
+    int have_J = 0, have_M = 0, have_f0 = 0, fails = 0, careful = 1;
     double hM = 0.0;
     const double span = fmax(1.0, fabs(t_end - c->t_start));
     if (c->h <= 0.0) c->h = fmin(t_end - c->t, 1e-4 * span);
@@ -560,7 +686,7 @@ static fmi2Status do_step(Inst *c, double t_end) {
             have_M = 0;
         }
         if (!have_M || hM != h) {
-            if (iteration_matrix(J, h, M, piv)) {
+            if (method_matrix(c, J, h)) {
                 c->h = h * 0.25;
                 if (++fails > 40) return ERR(c, "t = %.17g: singular iteration matrix", c->t);
                 continue;
@@ -568,7 +694,7 @@ static fmi2Status do_step(Inst *c, double t_end) {
             have_M = 1;
             hM = h;
         }
-        if (trbdf2_step(c, c->t, c->x, f0, h, M, piv, x1, f1, &err, &rate, rtol, atol)) {
+        if (method_step(c, c->t, c->x, f0, h, x1, f1, &err, &rate, rtol, atol, careful)) {
             c->n_rejected++;
             c->n_newton_fail++;
             if (have_J == 1) {            /* a fresh Jacobian did not help: smaller step */
@@ -582,7 +708,8 @@ static fmi2Status do_step(Inst *c, double t_end) {
             continue;
         }
         if (!(err <= 1.0)) {
-            double fac = isfinite(err) ? fmax(0.1, 0.8 * pow(err, -1.0 / 3.0)) : 0.1;
+            double fac = isfinite(err) ? fmax(0.1, 0.8 * pow(err, -ERR_EXP)) : 0.1;
+            careful = 1;
             c->h = h * fac;
             c->n_rejected++;
             if (++fails > 60 || c->h < 1e-14 * fmax(1.0, fabs(c->t)))
@@ -590,6 +717,7 @@ static fmi2Status do_step(Inst *c, double t_end) {
             continue;
         }
         fails = 0;
+        careful = 0;
         /* event detection at the end of the step */
         if (NR > 0) {
             if (indicators_at(c, c->t + h, x1, g1)) return ERR(c, "t = %.17g: indicator evaluation failed", c->t);
@@ -613,8 +741,8 @@ static fmi2Status do_step(Inst *c, double t_end) {
                         }
                         if (isfinite(best)) tau = fmin(fmax(best, a + 1e-3 * (b - a)), b - 1e-3 * (b - a));
                     }
-                    if (iteration_matrix(J, tau, M, piv) ||
-                        trbdf2_step(c, c->t, c->x, f0, tau, M, piv, xa, fa, &e2, &r2, rtol, atol))
+                    if (method_matrix(c, J, tau) ||
+                        method_step(c, c->t, c->x, f0, tau, xa, fa, &e2, &r2, rtol, atol, 0))
                         return ERR(c, "t = %.17g: integration failed while locating an event", c->t);
                     if (indicators_at(c, c->t + tau, xa, gt)) return ERR(c, "indicator evaluation failed");
                     if (changed_relations(c, gt, ft)) {
@@ -634,6 +762,7 @@ static fmi2Status do_step(Inst *c, double t_end) {
                     if (s != fmi2OK) return s;
                 }
                 have_J = have_M = have_f0 = 0;
+                careful = 1;
                 c->h = fmax(1e-3 * h, 1e-10 * span);     /* restart short: derivatives may jump */
                 continue;
             }
@@ -645,7 +774,8 @@ static fmi2Status do_step(Inst *c, double t_end) {
         if (have_J == 1 && rate > 0.3) have_J = 0;    /* slow Newton: fresh Jacobian next step */
         else if (have_J) have_J = 2;                  /* J is now from an earlier point */
         {
-            double fac = err > 0 ? fmin(2.0, fmax(0.2, 0.85 * pow(err, -1.0 / 3.0))) : 2.0;
+            double fac = err > 0 ? fmin(VLVL_RADAU ? 4.0 : 2.0, fmax(0.2, 0.85 * pow(err, -ERR_EXP))) :
+                         (VLVL_RADAU ? 4.0 : 2.0);
             if (fac >= 1.0 && fac < 1.3) fac = 1.0;  /* keep h: the iteration matrix stays valid */
             if (!last || fac < 1.0) c->h = h * fac;
         }
@@ -694,6 +824,9 @@ static void free_instance(Inst *c) {
     if (c->B) fr(c->B);
     if (c->C) fr(c->C);
     if (c->J) fr(c->J);
+    if (c->M3) fr(c->M3);
+    if (c->vec3) fr(c->vec3);
+    if (c->piv3) fr(c->piv3);
     if (c->vec) fr(c->vec);
     if (c->piv) fr(c->piv);
     if (c->jnz) fr(c->jnz);
@@ -761,12 +894,15 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
     c->rw = (casadi_real *)zalloc(c, (size_t)sz_w, sizeof(casadi_real));
     c->A = (double *)zalloc(c, (size_t)(NX * NX), sizeof(double));
     c->J = (double *)zalloc(c, (size_t)(NX * NX), sizeof(double));
+    c->M3 = (double *)zalloc(c, (size_t)(VLVL_RADAU ? 9 * NX * NX : 1), sizeof(double));
+    c->vec3 = (double *)zalloc(c, (size_t)(9 * NX), sizeof(double));
+    c->piv3 = (int *)zalloc(c, (size_t)(3 * NX), sizeof(int));
     c->B = (double *)zalloc(c, (size_t)(2 * MAX1(NX * NZ)), sizeof(double));
     c->C = (double *)zalloc(c, (size_t)(NZ * NZ), sizeof(double));
     c->vec = (double *)zalloc(c, (size_t)(NW), sizeof(double));
     c->piv = (int *)zalloc(c, (size_t)(MAX1(NZ) + MAX1(NX)), sizeof(int));
     c->jnz = (double *)zalloc(c, (size_t)(jacx_nnz(0) + jacx_nnz(1) + jacx_nnz(2) + jacx_nnz(3)), sizeof(double));
-    if (!c->name || !c->arg || !c->res || !c->iw || !c->rw || !c->A || !c->B || !c->C || !c->J || !c->vec || !c->piv || !c->jnz) {
+    if (!c->name || !c->arg || !c->res || !c->iw || !c->rw || !c->A || !c->B || !c->C || !c->J || !c->vec || !c->piv || !c->jnz || !c->M3 || !c->vec3 || !c->piv3) {
         free_instance(c);
         return NULL;
     }

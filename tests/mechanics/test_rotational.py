@@ -184,16 +184,11 @@ def test_quadratic_speed_dependent_torque_brakes_both_directions():
     assert np.max(np.abs(res["loss.tau"] - 4.0 * (res["speed.w"] / 50.0) ** 2)) < 1e-9   # braking w < 0
 
 
-STALE_RELATIONS = pytest.mark.xfail(strict=True, raises=vl.ZenoError, reason=(
-    "vlvl core: the event iteration evaluates the discrete equations with the relation values of the previous "
-    "continuous solve (one iteration stale), so a clutch that just stuck is tested for break-away with the "
-    "sliding-branch path parameter sa and chatters"))
-
-
-@pytest.mark.parametrize("J2", [3.0, pytest.param(0.05, marks=STALE_RELATIONS)])
+@pytest.mark.parametrize("J2", [3.0, 0.05])
 def test_clutch_stays_locked_under_a_small_drive_torque(J2):
     # after the lock the pair accelerates together at tau/(J1 + J2); the clutch carries J2*tau/(J1 + J2) < 10 N.m.
-    # With J2 = 0.05 the sliding-branch path parameter at the lock is far beyond the break-away torque.
+    # With J2 = 0.05 the sliding-branch path parameter at the lock is far beyond the break-away torque: the
+    # break-away test must see the relations at the re-solved (locked) point of the event iteration.
     res = vl.compile(TwoDiscs(tau=2.0, J2=J2)).simulate(t_end=2.0, dt_out=1e-3, max_events=200)
     J1, T, tau = 1.0, 10.0, 2.0
     # sliding: w1' = (tau - T)/J1, w2' = T/J2 until w1 = w2

@@ -252,3 +252,44 @@ def test_expandable_bus_carries_signals_by_name():
     res = model.simulate(t_end=1.0, dt_out=0.1)
     assert np.max(np.abs(res["monitor.twice"] - 0.6 * np.cos(2.0 * res.t))) < 1e-6
     assert np.max(np.abs(res["bus.body.position"] - res["mass.s"])) < 1e-12
+
+
+# ---------------------------------------------------------------- vector signal elements
+class Mux2(vl.Component):
+    u = vl.RealInput(shape=2)
+    y = vl.RealOutput()
+
+    def equations(self):
+        self.eq(self.y, self.u[0] + 10 * self.u[1])
+
+
+class SourcePair(vl.Component):
+    a = vl.RealOutput()
+    b = vl.RealOutput(shape=3)
+
+    def equations(self):
+        self.eq(self.a, 1.5)
+        self.eq(self.b, vl.ca.vertcat(2.0, 3.0, 4.0))
+
+
+class ElementWiring(vl.Component):
+    def __init__(self, complete=True, **kw):
+        super().__init__(**kw)
+        self.src = SourcePair()
+        self.mux = Mux2()
+        self.connect(self.src.a, self.mux.u[0])
+        if complete:
+            self.connect(self.src.b[2], self.mux.u[1])
+
+
+def test_vector_signal_elements_connect_individually():
+    res = vl.compile(ElementWiring()).simulate(t_end=0.1, dt_out=0.1)
+    assert np.allclose(res["mux.y"], 1.5 + 10 * 4.0)
+    assert np.allclose(res["mux.u[2]"], 4.0)
+
+
+def test_partially_connected_vector_input_is_an_error():
+    with pytest.raises(vl.ConnectError, match=r"unconnected input element\(s\) mux.u\[2\]"):
+        vl.compile(ElementWiring(complete=False))
+    with pytest.raises(vl.ConnectError, match="index out of range"):
+        SourcePair().b[3]

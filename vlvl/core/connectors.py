@@ -130,6 +130,33 @@ class SignalConnector(Connector):
     def _field_value(self, fname):
         raise AttributeError(fname)
 
+    def __getitem__(self, index: int) -> "SignalElement":
+        """Element ``index`` (0-based, as numpy) of a vector signal, as a scalar port for ``connect``.
+
+        ``connect(gain.y, mux.u[0])`` is Modelica's ``connect(gain.y, mux.u[1])``; the element
+        is recorded under the 1-based name ``mux.u[1]``.
+        """
+        if len(self.shape) != 1:
+            raise ConnectError(f"{self.path}: only vector signals have elements (shape {self.shape or 'scalar'})")
+        n = self.shape[0]
+        if not isinstance(index, int) or not -n <= index < n:
+            raise ConnectError(f"{self.path}[{index}]: index out of range for a signal of size {n} (0-based)")
+        index %= n
+        cache = self.__dict__.setdefault("_elements", {})
+        if index not in cache:
+            cache[index] = SignalElement(self, index)
+        return cache[index]
+
+
+class SignalElement(SignalConnector):
+    """A scalar element of a vector signal port (see :meth:`SignalConnector.__getitem__`)."""
+
+    def __init__(self, parent: SignalConnector, index: int):
+        super().__init__(parent.owner, f"{parent.name}[{index + 1}]", parent.description, shape=(),
+                         unit=parent.unit, causality=parent.causality, vtype=parent.vtype)
+        self.parent = parent
+        self.index = index
+
 
 class Bus(Connector):
     """An expandable bus: a named group of causal signals (paper §2.4).

@@ -18,7 +18,7 @@ import numpy as np
 import casadi as ca
 
 from .component import Component
-from .connectors import Bus, BusSignal, Connector, SignalConnector
+from .connectors import Bus, BusSignal, Connector, SignalConnector, SignalElement
 from .declarations import Binding, Parameter, Ref, Start, Variable, element_names
 from .errors import ConnectError, ModelDefinitionError, ParameterError
 from .flat import DiscreteEq, FlatDAE, FlatEq, FlatParam, FlatVar, WhenClause
@@ -432,6 +432,8 @@ def _qual(comp, key):
 
 
 def _value(conn, syms, key=None):
+    if isinstance(conn, SignalElement):
+        return syms[id(conn.owner)][conn.parent.name][conn.index]
     d = syms[id(conn.owner)]
     return d[conn.name if key is None else f"{conn.name}.{key}"]
 
@@ -474,6 +476,15 @@ def _connection_equations(root, comps, groups, objs, bus_values, flat, syms):
     for comp in comps:
         for pname, conn in comp._ports.items():
             inside_connected = (id(conn), True) in in_set
+            if isinstance(conn, SignalConnector) and not inside_connected and conn.shape:
+                elems = getattr(conn, "_elements", {})
+                missing = [k for k in range(conn.shape[0])
+                           if k not in elems or (id(elems[k]), True) not in in_set]
+                if elems and missing and conn.causality == "input" and comp is not root:
+                    raise ConnectError(
+                        f"unconnected input element(s) {', '.join(f'{conn.path}[{k + 1}]' for k in missing)}: "
+                        f"connect every element of a vector input, or the whole port")
+                inside_connected = bool(elems) and not missing
             if isinstance(conn, SignalConnector):
                 if conn.causality == "input" and comp is not root and not inside_connected:
                     raise ConnectError(

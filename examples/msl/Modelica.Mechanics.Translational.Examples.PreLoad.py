@@ -64,8 +64,12 @@ class PreLoad(vl.Component):
         c(self.friction.flange_a, self.fixedLe.flange)
 
 
-# The contacts settle within ~1 ms: zero crossings are checked every 5 ms instead of every output interval
-# (50 ms), so that one IDAS call does not integrate across a missed contact change.
+# The contacts settle within ~1 ms. Zero crossings are checked every 5 ms instead of every output interval
+# (50 ms): with 50 ms detection chunks of 0.8 s, one IDAS call integrates past a damping-limit switch of a
+# contact with the relation held, where the contact is an undamped 1.4e4 rad/s oscillator, and runs out of
+# steps (IDA_TOO_MUCH_WORK at t = 1.03 ms).
+# Initialization currently fails in the core (stiff contacts c = 1e6 N/m on 10 g plates, see the report
+# of the physical library issue); with a direct Newton on the square initial system all signals pass.
 SIMULATE = {"detect_dt": 0.005}
 
 

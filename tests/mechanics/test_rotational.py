@@ -5,7 +5,8 @@ import numpy as np
 import pytest
 
 import vlvl as vl
-from vlvl.mechanics.rotational import (Brake, Clutch, ConstantTorque, ElastoBacklash, Fixed, IdealGear, Inertia,
+from vlvl.mechanics.rotational import (AngleSensor, BearingFriction, Brake, Clutch, ConstantTorque, ElastoBacklash,
+                                       Fixed, IdealGear, Inertia, RelSpeedSensor, Torque, TorqueSensor,
                                        MultiSensor, QuadraticSpeedDependentTorque, RelAngleSensor,
                                        SpeedDependentFrictionLoss, SpeedSensor)
 
@@ -197,3 +198,45 @@ def test_clutch_stays_locked_under_a_small_drive_torque(J2):
     assert res.final("clutch.mode") == 0
     assert res.final("j2.w") == pytest.approx(w_lock + tau / (J1 + J2) * (2.0 - t_lock), abs=1e-6)
     assert res.final("clutch.tau") == pytest.approx(-J2 * tau / (J1 + J2), abs=1e-9)
+
+
+# ------------------------------------------------------------------ bearing friction, sensors, support
+class DrivenBearing(vl.Component):
+    """Signal torque (with its support on a housing) on an inertia in a Coulomb bearing, with sensors."""
+
+    def __init__(self, tau, **kw):
+        super().__init__(**kw)
+        self.cmd = Const(k=tau)
+        self.motor = Torque(use_support=True)
+        self.housing = Fixed()
+        self.j1 = Inertia(J=2.0, phi=vl.Start(0.0, fixed=True), w=vl.Start(0.0, fixed=True))
+        self.torque = TorqueSensor()
+        self.j2 = Inertia(J=0.5)
+        self.bearing = BearingFriction(tau_pos=[[0.0, 3.0], [10.0, 4.0]], peak=1.2)
+        self.angle = AngleSensor()
+        self.rel = RelSpeedSensor()
+        self.connect(self.cmd.y, self.motor.tau)
+        self.connect(self.motor.support, self.housing.flange)
+        self.connect(self.motor.flange, self.j1.flange_a, self.angle.flange, self.rel.flange_b)
+        self.connect(self.j1.flange_b, self.torque.flange_a)
+        self.connect(self.torque.flange_b, self.j2.flange_a)
+        self.connect(self.j2.flange_b, self.bearing.flange_a)
+        self.connect(self.housing.flange, self.rel.flange_a)
+
+
+def test_bearing_friction_sticks_below_peak_and_slides_on_its_table():
+    # static limit peak*tau_pos(0) = 3.6 N.m: 3.5 N.m does not move it
+    stuck = vl.compile(DrivenBearing(tau=3.5)).simulate(t_end=1.0, dt_out=0.01)
+    assert np.max(np.abs(stuck["j1.w"])) < 1e-30
+    assert np.max(np.abs(stuck["bearing.tau"] - 3.5)) < 1e-12
+    assert np.all(stuck["bearing.mode"] == 0)
+    # 5 N.m: slides with (J1 + J2) w' = 5 - (3 + 0.1 w)  =>  w = 20 (1 - exp(-0.1 t / 2.5))
+    res = vl.compile(DrivenBearing(tau=5.0)).simulate(t_end=2.0, dt_out=0.01)
+    w_exact = 20.0 * (1 - np.exp(-0.04 * res.t))
+    assert np.max(np.abs(res["j1.w"] - w_exact)) < 1e-7
+    # sensors: absolute angle, relative speed to the housing, cut torque = J2*a + bearing torque
+    assert np.max(np.abs(res["angle.phi"] - res["j1.phi"])) < 1e-14
+    assert np.max(np.abs(res["rel.w_rel"] - res["j1.w"])) < 1e-12
+    assert np.max(np.abs(res["torque.tau"] - (0.5 * res["j2.a"] + res["bearing.tau"]))) < 1e-9
+    # the reaction of the source acts on its support (housing): support.tau = tau
+    assert np.max(np.abs(res["motor.support.tau"] - 5.0)) < 1e-12

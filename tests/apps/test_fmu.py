@@ -414,3 +414,32 @@ def test_no_leaks_under_valgrind(fmus, tmp_path, kind):
                           capture_output=True, text=True, timeout=600)
     assert proc.returncode == 0, proc.stderr[-3000:]
     assert "All heap blocks were freed" in proc.stderr
+
+
+@pytest.mark.parametrize("method", ["radau5", "trbdf2"])
+def test_cs_integrators(models, tmp_path, method):
+    """Both embedded integrators reproduce simulate (bouncing mass: events; oscillator: smooth)."""
+    for name in RUNS:
+        t_end, names = RUNS[name]
+        path = export_fmu(models[name], tmp_path / f"{name}_{method}.fmu", kind="cs", cs_method=method,
+                          stop_time=t_end)
+        res = models[name].simulate(t_end, 0.01, event_rows=False)
+        r = simulate_fmu(path, stop_time=t_end, output_interval=0.01, output=names, relative_tolerance=TOL)
+        assert max(_max_rel(r, res, names).values()) < 1e-4
+
+
+@pytest.mark.parametrize("kind", ["cs", "me"])
+def test_index_reduced_chain(tmp_path, kind):
+    """A chain of nonlinear spring-dampers (index reduction, dummy derivatives, 16 coupled states)."""
+    import os
+    import sys
+    sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "..", "examples"))
+    import chain
+    m = vl.compile(chain.build(8))
+    assert m.reduced.index_reduced
+    path = export_fmu(m, tmp_path / f"chain_{kind}.fmu", kind=kind, stop_time=1.0)
+    assert validate_fmu(path) == []
+    res = m.simulate(1.0, 0.002, event_rows=False)
+    names = ["mass[8].s", "mass[1].s", "mass[4].v"]
+    r = simulate_fmu(path, stop_time=1.0, output_interval=0.002, output=names, relative_tolerance=TOL)
+    assert max(_max_rel(r, res, names).values()) < 1e-4

@@ -49,6 +49,7 @@ typedef struct {
     int *piv3;
     int *piv;
     double h;               /* CS: current internal step */
+    int jac_kept;           /* CS: c->J holds a Jacobian from an earlier point (kept across doStep) */
     double next_event_time;
     int next_event_defined;
     long n_events, n_steps, n_rejected, n_newton_fail, n_rhs, n_jac;
@@ -398,7 +399,7 @@ static void set_defaults(Inst *c) {
     for (i = 0; i < NDV; i++) c->d[i] = vlvl_dv_start[i];
     c->t = 0.0; c->t_start = 0.0; c->t_stop = 0.0; c->stop_defined = 0;
     c->tol = VLVL_DEFAULT_TOL; c->tol_defined = 0;
-    c->dirty = 1; c->h = 0.0;
+    c->dirty = 1; c->h = 0.0; c->jac_kept = 0;
     c->next_event_defined = 0;
     c->n_events = c->n_steps = c->n_rejected = c->n_newton_fail = c->n_rhs = c->n_jac = 0;
     c->state = ST_INSTANTIATED;
@@ -523,67 +524,149 @@ static int iteration_matrix(const double *J, double h, double *M, int *piv) {
 #endif
 
 #if VLVL_RADAU
-/* Radau IIA, 3 stages (order 5, L-stable, stiffly accurate), simplified Newton on the full 3n
- * system (I - h A (x) J) dZ = -G, embedded error estimate of Hairer & Wanner (RADAU5):
- * err = (I - g0 h J)^-1 (g0 h f0 + g0 sum dd_i Z_i), refined once through f for stiff problems. */
+/* Radau IIA, 3 stages (order 5, L-stable, stiffly accurate). Simplified Newton in the eigenbasis of
+ * A^-1 (Hairer & Wanner): with Z = (T (x) I) W the 3n system splits into one real n x n system
+ * (gamma/h I - J) and one complex one ((alpha + i beta)/h I - J). Embedded error estimate of RADAU5:
+ * err = (I - h/gamma J)^-1 (h/gamma f0 + 1/gamma sum dd_i Z_i), refined once through f when it fails
+ * on a first step or after a rejection. */
 #define RAD_S6 2.449489742783178
 static const double RAD_C[3] = {(4.0 - RAD_S6) / 10.0, (4.0 + RAD_S6) / 10.0, 1.0};
-static const double RAD_A[3][3] = {
-    {(88.0 - 7.0 * RAD_S6) / 360.0, (296.0 - 169.0 * RAD_S6) / 1800.0, (-2.0 + 3.0 * RAD_S6) / 225.0},
-    {(296.0 + 169.0 * RAD_S6) / 1800.0, (88.0 + 7.0 * RAD_S6) / 360.0, (-2.0 - 3.0 * RAD_S6) / 225.0},
-    {(16.0 - RAD_S6) / 36.0, (16.0 + RAD_S6) / 36.0, 1.0 / 9.0}};
 static const double RAD_DD[3] = {-(13.0 + 7.0 * RAD_S6) / 3.0, (-13.0 + 7.0 * RAD_S6) / 3.0, -1.0 / 3.0};
-#define RAD_G0 0.27488882959567734   /* (6 + 81^(1/3) - 9^(1/3)) / 30: the real eigenvalue of A */
+/* eigen-decomposition of A^-1 (computed with numpy): T^-1 A^-1 T = [[g, 0, 0], [0, a, -b], [0, b, a]] */
+#define RAD_GAM 3.637834252744486
+#define RAD_ALP 2.681082873627755
+#define RAD_BET 3.0504301992474168
+static const double RAD_T[3][3] = {{0.09443876248897555, 0.128458062178301, 0.02730865475132216},
+                                   {0.2502131229653348, -0.1856359510309568, -0.34824890439657535},
+                                   {1.0, -0.9094035176468618, 0.0}};
+static const double RAD_TI[3][3] = {{4.178718591551895, 0.32768282076106975, 0.523376445499447},
+                                    {4.5950103671960605, 0.3603271973358641, -0.524105686036762},
+                                    {0.5529697490581744, -2.8281471315512645, 0.6554177471960022}};
 #define ERR_EXP 0.25
 
+/* complex LU with partial pivoting, real and imaginary parts in separate column-major arrays */
+static int lu_factor_c(int n, double *Ar, double *Ai, int *piv) {
+    int i, j, k;
+    for (k = 0; k < n; k++) {
+        int p = k;
+        double amax = hypot(Ar[k + k * n], Ai[k + k * n]);
+        for (i = k + 1; i < n; i++) {
+            double a = hypot(Ar[i + k * n], Ai[i + k * n]);
+            if (a > amax) { amax = a; p = i; }
+        }
+        piv[k] = p;
+        if (amax == 0.0 || !isfinite(amax)) return -1;
+        if (p != k)
+            for (j = 0; j < n; j++) {
+                double tr = Ar[k + j * n], ti = Ai[k + j * n];
+                Ar[k + j * n] = Ar[p + j * n]; Ai[k + j * n] = Ai[p + j * n];
+                Ar[p + j * n] = tr; Ai[p + j * n] = ti;
+            }
+        {
+            double pr = Ar[k + k * n], pi = Ai[k + k * n], den = pr * pr + pi * pi;
+            for (i = k + 1; i < n; i++) {
+                double xr = Ar[i + k * n], xi = Ai[i + k * n];
+                double lr = (xr * pr + xi * pi) / den, li = (xi * pr - xr * pi) / den;
+                Ar[i + k * n] = lr; Ai[i + k * n] = li;
+                for (j = k + 1; j < n; j++) {
+                    double ur = Ar[k + j * n], ui = Ai[k + j * n];
+                    Ar[i + j * n] -= lr * ur - li * ui;
+                    Ai[i + j * n] -= lr * ui + li * ur;
+                }
+            }
+        }
+    }
+    return 0;
+}
+
+static void lu_solve_c(int n, const double *Ar, const double *Ai, const int *piv, double *br, double *bi) {
+    int i, j, k;
+    for (k = 0; k < n; k++)
+        if (piv[k] != k) {
+            double tr = br[k], ti = bi[k];
+            br[k] = br[piv[k]]; bi[k] = bi[piv[k]];
+            br[piv[k]] = tr; bi[piv[k]] = ti;
+        }
+    for (k = 0; k < n; k++)
+        for (i = k + 1; i < n; i++) {
+            double lr = Ar[i + k * n], li = Ai[i + k * n];
+            br[i] -= lr * br[k] - li * bi[k];
+            bi[i] -= lr * bi[k] + li * br[k];
+        }
+    for (i = n - 1; i >= 0; i--) {
+        double sr = br[i], si = bi[i], dr = Ar[i + i * n], di = Ai[i + i * n], den = dr * dr + di * di;
+        for (j = i + 1; j < n; j++) {
+            double ar = Ar[i + j * n], ai = Ai[i + j * n];
+            sr -= ar * br[j] - ai * bi[j];
+            si -= ar * bi[j] + ai * br[j];
+        }
+        br[i] = (sr * dr + si * di) / den;
+        bi[i] = (si * dr - sr * di) / den;
+    }
+}
+
 static int method_matrix(Inst *c, const double *J, double h) {
-    const int n = NX, N = 3 * NX;
-    int i, j, r, s;
-    double *M3 = c->M3, *E = c->A;
+    const int n = NX;
+    int i;
+    double *E1 = c->A, *Er = c->M3, *Ei = c->M3 + (size_t)NX * NX;
     if (NX == 0) return 0;
-    for (j = 0; j < 3; j++)
-        for (s = 0; s < n; s++)
-            for (i = 0; i < 3; i++)
-                for (r = 0; r < n; r++)
-                    M3[(i * n + r) + (size_t)(j * n + s) * N] = (i == j && r == s ? 1.0 : 0.0) - h * RAD_A[i][j] * J[r + s * n];
-    if (lu_factor(N, M3, c->piv3)) return -1;
-    for (i = 0; i < n * n; i++) E[i] = -RAD_G0 * h * J[i];
-    for (i = 0; i < n; i++) E[i + i * n] += 1.0;
-    return lu_factor(n, E, c->piv + MAX1(NZ));
+    for (i = 0; i < n * n; i++) { E1[i] = -J[i]; Er[i] = -J[i]; Ei[i] = 0.0; }
+    for (i = 0; i < n; i++) {
+        E1[i + i * n] += RAD_GAM / h;
+        Er[i + i * n] += RAD_ALP / h;
+        Ei[i + i * n] += RAD_BET / h;
+    }
+    if (lu_factor(n, E1, c->piv + MAX1(NZ))) return -1;
+    return lu_factor_c(n, Er, Ei, c->piv3);
 }
 
 static int method_step(Inst *c, double t, const double *x0, const double *f0, double h, double *x1, double *f1,
                        double *err, double *rate, double rtol, double atol, int careful) {
 #if NX > 0
     const int n = NX, N = 3 * NX;
-    double *Z = c->vec3, *G = c->vec3 + N, *F = c->vec3 + 2 * N;
-    double e[NX], y[NX], cont[NX];
+    double *Z = c->vec3, *W = c->vec3 + N, *F = c->vec3 + 2 * N;
+    double e[NX], y[NX], cont[NX], r1[NX], r2[NX], r3[NX];
     double z_save[MAX1(NZ)];
     const double kappa = fmax(10 * 2.2e-16 / rtol, fmin(0.03, sqrt(rtol)));
+    const double *E1 = c->A, *Er = c->M3, *Ei = c->M3 + (size_t)NX * NX;
+    const int *piv1 = c->piv + MAX1(NZ);
     double prev = 0.0;
-    int i, k, it, ok = 0;
+    int i, j, k, it, ok = 0;
     *rate = 0.0;
     memcpy(z_save, c->z, sizeof z_save);
     for (i = 0; i < 3; i++)
         for (k = 0; k < n; k++) Z[i * n + k] = RAD_C[i] * h * f0[k];
+    for (i = 0; i < 3; i++)
+        for (k = 0; k < n; k++)
+            W[i * n + k] = RAD_TI[i][0] * Z[k] + RAD_TI[i][1] * Z[n + k] + RAD_TI[i][2] * Z[2 * n + k];
     for (it = 0; it < 10; it++) {
         double nd, s2 = 0.0;
         for (i = 0; i < 3; i++) {
             for (k = 0; k < n; k++) y[k] = x0[k] + Z[i * n + k];
             if (rhs(c, y, t + RAD_C[i] * h, F + i * n)) goto fail;
         }
-        for (i = 0; i < 3; i++)
-            for (k = 0; k < n; k++)
-                G[i * n + k] = -(Z[i * n + k] - h * (RAD_A[i][0] * F[k] + RAD_A[i][1] * F[n + k] + RAD_A[i][2] * F[2 * n + k]));
-        lu_solve(N, c->M3, c->piv3, G);
-        for (i = 0; i < 3; i++)
-            for (k = 0; k < n; k++) {
-                double sc, d;
-                Z[i * n + k] += G[i * n + k];
+        for (k = 0; k < n; k++) {
+            double g1 = RAD_TI[0][0] * F[k] + RAD_TI[0][1] * F[n + k] + RAD_TI[0][2] * F[2 * n + k];
+            double g2 = RAD_TI[1][0] * F[k] + RAD_TI[1][1] * F[n + k] + RAD_TI[1][2] * F[2 * n + k];
+            double g3 = RAD_TI[2][0] * F[k] + RAD_TI[2][1] * F[n + k] + RAD_TI[2][2] * F[2 * n + k];
+            r1[k] = g1 - RAD_GAM / h * W[k];
+            r2[k] = g2 - (RAD_ALP * W[n + k] - RAD_BET * W[2 * n + k]) / h;
+            r3[k] = g3 - (RAD_BET * W[n + k] + RAD_ALP * W[2 * n + k]) / h;
+        }
+        lu_solve(n, E1, piv1, r1);
+        lu_solve_c(n, Er, Ei, c->piv3, r2, r3);
+        for (k = 0; k < n; k++) {
+            double dW[3];
+            dW[0] = r1[k]; dW[1] = r2[k]; dW[2] = r3[k];
+            for (j = 0; j < 3; j++) W[j * n + k] += dW[j];
+            for (i = 0; i < 3; i++) {
+                double dz = RAD_T[i][0] * dW[0] + RAD_T[i][1] * dW[1] + RAD_T[i][2] * dW[2], sc, d;
+                Z[i * n + k] = RAD_T[i][0] * W[k] + RAD_T[i][1] * W[n + k] + RAD_T[i][2] * W[2 * n + k];
                 sc = atol + rtol * fmax(fabs(x0[k]), fabs(x0[k] + Z[i * n + k]));
-                d = G[i * n + k] / sc;
+                d = dz / sc;
                 s2 += d * d;
             }
+        }
         nd = sqrt(s2 / N);
         if (!isfinite(nd)) goto fail;
         if (it > 0) {
@@ -601,22 +684,22 @@ static int method_step(Inst *c, double t, const double *x0, const double *f0, do
     if (!ok) goto fail;
     for (k = 0; k < n; k++) x1[k] = x0[k] + Z[2 * n + k];
     if (rhs(c, x1, t + h, f1)) goto fail;
+    /* E^-1 v with E = I - h/gamma J equals (gamma/h) E1^-1 v */
     for (k = 0; k < n; k++) {
-        double f2 = RAD_G0 * (RAD_DD[0] * Z[k] + RAD_DD[1] * Z[n + k] + RAD_DD[2] * Z[2 * n + k]);
-        cont[k] = f2;
-        e[k] = RAD_G0 * h * f0[k] + f2;
+        cont[k] = (RAD_DD[0] * Z[k] + RAD_DD[1] * Z[n + k] + RAD_DD[2] * Z[2 * n + k]) / RAD_GAM;
+        e[k] = (h / RAD_GAM * f0[k] + cont[k]) * (RAD_GAM / h);
     }
-    lu_solve(n, c->A, c->piv + MAX1(NZ), e);
+    lu_solve(n, E1, piv1, e);
     *err = wrms(e, x0, x1, rtol, atol);
-    if (*err >= 1.0 && careful) {      /* stiff components: one more pass through f (Hairer & Wanner) */
+    if (*err >= 1.0 && careful) {      /* stiff components: one more pass through f */
         double fe[NX];
         for (k = 0; k < n; k++) y[k] = x0[k] + e[k];
         if (rhs(c, y, t, fe) == 0) {
-            for (k = 0; k < n; k++) e[k] = RAD_G0 * h * fe[k] + cont[k];
-            lu_solve(n, c->A, c->piv + MAX1(NZ), e);
+            for (k = 0; k < n; k++) e[k] = (h / RAD_GAM * fe[k] + cont[k]) * (RAD_GAM / h);
+            lu_solve(n, E1, piv1, e);
             *err = wrms(e, x0, x1, rtol, atol);
         }
-        if (rhs(c, x1, t + h, f1)) goto fail;   /* restore z at the step end */
+        if (rhs(c, x1, t + h, f1)) goto fail;   /* z at the step end again */
     }
     return 0;
 fail:
@@ -667,7 +750,7 @@ static fmi2Status do_step(Inst *c, double t_end) {
     const double rtol = c->tol, atol = c->tol * 1e-3;
     double *J = c->J;
     double f0[MAX1(NX)], x1[MAX1(NX)], f1[MAX1(NX)], g1[MAX1(NR)], forced[MAX1(NR)], xa[MAX1(NX)], fa[MAX1(NX)];
-    int have_J = 0, have_M = 0, have_f0 = 0, fails = 0, careful = 1;
+    int have_J = c->jac_kept ? 2 : 0, have_M = 0, have_f0 = 0, fails = 0, careful = 1;
     double hM = 0.0;
     const double span = fmax(1.0, fabs(t_end - c->t_start));
     if (c->h <= 0.0) c->h = fmin(t_end - c->t, 1e-4 * span);
@@ -771,7 +854,7 @@ static fmi2Status do_step(Inst *c, double t_end) {
         memcpy(c->x, x1, sizeof(double) * NX);
         memcpy(f0, f1, sizeof(double) * NX);          /* first same as last */
         c->n_steps++;
-        if (have_J == 1 && rate > 0.3) have_J = 0;    /* slow Newton: fresh Jacobian next step */
+        if (have_J == 2 && rate > 0.05) have_J = 0;  /* slow Newton with an old Jacobian: refresh */
         else if (have_J) have_J = 2;                  /* J is now from an earlier point */
         {
             double fac = err > 0 ? fmin(VLVL_RADAU ? 4.0 : 2.0, fmax(0.2, 0.85 * pow(err, -ERR_EXP))) :
@@ -782,6 +865,7 @@ static fmi2Status do_step(Inst *c, double t_end) {
     }
     c->t = t_end;
     c->dirty = 1;
+    c->jac_kept = have_J != 0;
     return compute(c);
 }
 
@@ -894,9 +978,9 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
     c->rw = (casadi_real *)zalloc(c, (size_t)sz_w, sizeof(casadi_real));
     c->A = (double *)zalloc(c, (size_t)(NX * NX), sizeof(double));
     c->J = (double *)zalloc(c, (size_t)(NX * NX), sizeof(double));
-    c->M3 = (double *)zalloc(c, (size_t)(VLVL_RADAU ? 9 * NX * NX : 1), sizeof(double));
+    c->M3 = (double *)zalloc(c, (size_t)(VLVL_RADAU ? 2 * NX * NX : 1), sizeof(double));
     c->vec3 = (double *)zalloc(c, (size_t)(9 * NX), sizeof(double));
-    c->piv3 = (int *)zalloc(c, (size_t)(3 * NX), sizeof(int));
+    c->piv3 = (int *)zalloc(c, (size_t)(NX), sizeof(int));
     c->B = (double *)zalloc(c, (size_t)(2 * MAX1(NX * NZ)), sizeof(double));
     c->C = (double *)zalloc(c, (size_t)(NZ * NZ), sizeof(double));
     c->vec = (double *)zalloc(c, (size_t)(NW), sizeof(double));

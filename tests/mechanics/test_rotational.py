@@ -1,6 +1,4 @@
 """Closed-form checks of the rotational library: gear, backlash, friction, loss torques, sensors."""
-import math
-
 import numpy as np
 import pytest
 

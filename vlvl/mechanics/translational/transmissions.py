@@ -13,7 +13,7 @@ from .interfaces import Flange
 
 
 class IdealGearR2T(Component):
-    """Gear converting rotation into translation: ``flangeR.phi = ratio*flangeT.s``, ``0 = ratio*flangeR.tau + flangeT.f``.
+    """Rotation to translation: ``flangeR.phi = ratio*flangeT.s``, ``0 = ratio*flangeR.tau + flangeT.f``.
 
     Ports
     -----

@@ -345,7 +345,7 @@ def test_time_events_and_discrete_variables(tmp_path, kind):
     assert np.array_equal(r["n"][keep], np.interp(r["time"][keep], res.t, res["n"]))
     assert r["n"][-1] == 5
     if kind == "me":     # the time event is announced with nextEventTime and hit exactly
-        assert any(re.search(r"event at t = 0\.37 ", m_) for m_ in log)
+        assert any(re.search(r"event at t = 0\.37($|[^0-9])", m_) for m_ in log)
 
 
 _DRIVER = r"""
@@ -443,3 +443,35 @@ def test_index_reduced_chain(tmp_path, kind):
     names = ["mass[8].s", "mass[1].s", "mass[4].v"]
     r = simulate_fmu(path, stop_time=1.0, output_interval=0.002, output=names, relative_tolerance=TOL)
     assert max(_max_rel(r, res, names).values()) < 1e-4
+
+
+def test_tunable_parameter_between_steps(models, fmus, tmp_path):
+    """CS: spring.c changed at t = 1 s continues like a second simulate from the state at 1 s."""
+    m = models["oscillator"]
+    md, fmu = _slave(fmus["oscillator", "cs"], tmp_path)
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    assert next(v for v in md.modelVariables if v.name == "spring.c").variability == "tunable"
+    cb = _callbacks([])
+    fmu.instantiate(callbacks=cb)
+    fmu.setupExperiment(tolerance=TOL, startTime=0.0)
+    fmu.enterInitializationMode()
+    fmu.exitInitializationMode()
+    t, dt = 0.0, 0.01
+    for _ in range(100):
+        fmu.doStep(t, dt)
+        t += dt
+    s1, v1 = fmu.getReal([vr["mass.s"], vr["mass.v"]])
+    fmu.setReal([vr["spring.c"]], [80.0])
+    out = []
+    for _ in range(100):
+        fmu.doStep(t, dt)
+        t += dt
+        out.append(fmu.getReal([vr["mass.s"]])[0])
+    fmu.terminate()
+    fmu.freeInstance()
+    first = m.simulate(1.0, dt, event_rows=False)
+    assert s1 == pytest.approx(first.final("mass.s"), abs=1e-6 * 0.1)
+    second = m.simulate(2.0, dt, t_start=1.0, params={"spring.c": 80.0},
+                        start={"mass.s": s1, "mass.v": v1}, event_rows=False)
+    ref = np.interp(1.0 + dt * np.arange(1, 101), second.t, second["mass.s"])
+    assert np.max(np.abs(np.array(out) - ref)) < 1e-5 * 0.1

@@ -96,7 +96,7 @@ def build_variables(model, fns, x0, reinit_states):
 
     # parameters
     for k, fp in enumerate(model.flat.parameters):
-        vars_.append(FmuVar(fmi_name(fp.name), "Real", "param", k, "parameter", "fixed", "exact",
+        vars_.append(FmuVar(fmi_name(fp.name), "Real", "param", k, "parameter", "tunable", "exact",
                             float(L.p_values[k]), fp.unit or "", fp.description or "",
                             vmin=fp.min, vmax=fp.max))
         seen.add(vars_[-1].name)

@@ -50,6 +50,7 @@ typedef struct {
     int *piv;
     double h;               /* CS: current internal step */
     int jac_kept;           /* CS: c->J holds a Jacobian from an earlier point (kept across doStep) */
+    int p_changed;          /* a tunable parameter was set after initialization */
     double next_event_time;
     int next_event_defined;
     long n_events, n_steps, n_rejected, n_newton_fail, n_rhs, n_jac;
@@ -399,7 +400,7 @@ static void set_defaults(Inst *c) {
     for (i = 0; i < NDV; i++) c->d[i] = vlvl_dv_start[i];
     c->t = 0.0; c->t_start = 0.0; c->t_stop = 0.0; c->stop_defined = 0;
     c->tol = VLVL_DEFAULT_TOL; c->tol_defined = 0;
-    c->dirty = 1; c->h = 0.0; c->jac_kept = 0;
+    c->dirty = 1; c->h = 0.0; c->jac_kept = 0; c->p_changed = 0;
     c->next_event_defined = 0;
     c->n_events = c->n_steps = c->n_rejected = c->n_newton_fail = c->n_rhs = c->n_jac = 0;
     c->state = ST_INSTANTIATED;
@@ -1131,10 +1132,13 @@ fmi2Status fmi2SetReal(fmi2Component comp, const fmi2ValueReference vr[], size_t
         i = vlvl_real_index[vr[k]];
         switch (vlvl_real_kind[vr[k]]) {
         case 1:
-            if (!before_init(c))
-                return ERR(c, "fmi2SetReal: parameter %s is fixed after initialization", vlvl_real_name[vr[k]]);
+            /* tunable: before initialization, between communication steps (CS) or in event mode (ME) */
+            if (!before_init(c) && c->state != ST_STEP && c->state != ST_EVENT)
+                return ERR(c, "fmi2SetReal: parameter %s can only be changed in event mode or between steps",
+                           vlvl_real_name[vr[k]]);
             if ((vlvl_pmin_set[i] && value[k] < vlvl_pmin[i]) || (vlvl_pmax_set[i] && value[k] > vlvl_pmax[i]))
                 return ERR(c, "fmi2SetReal: parameter %s = %g is out of its range", vlvl_real_name[vr[k]], value[k]);
+            if (c->p[i] != value[k] && !before_init(c)) { c->p_changed = 1; c->jac_kept = 0; }
             c->p[i] = value[k];
             break;
         case 2: c->u[i] = value[k]; break;
@@ -1311,7 +1315,8 @@ fmi2Status fmi2NewDiscreteStates(fmi2Component comp, fmi2EventInfo *info) {
             }
         }
     }
-    logmsg(c, fmi2OK, "logEvents", "event at t = %.17g (first indicator %.3g)", c->t, NR ? c->g[0] : 0.0);
+    logmsg(c, fmi2OK, "logEvents", "event at t = %.17g%s", c->t, c->p_changed ? " (parameters changed)" : "");
+    c->p_changed = 0;
     s = event_iteration(c, forced, 0, &xch);
     if (s != fmi2OK) return s;
     next_time_event(c);
@@ -1430,6 +1435,14 @@ fmi2Status fmi2DoStep(fmi2Component comp, fmi2Real currentCommunicationPoint, fm
                    currentCommunicationPoint, c->t);
     c->t = currentCommunicationPoint;
     c->dirty = 1;
+    if (c->p_changed) {   /* new parameter values: re-solve and update relations and discrete variables */
+        int xch;
+        fmi2Status s = event_iteration(c, NULL, 0, &xch);
+        logmsg(c, fmi2OK, "logEvents", "t = %.17g: parameters changed", c->t);
+        if (s != fmi2OK) return s;
+        c->p_changed = 0;
+        c->h = 0.0;
+    }
     {
         fmi2Status s = compute(c);   /* inputs may have changed */
         if (s != fmi2OK) return s == fmi2Discard ? ERR(c, "t = %.17g: the model evaluates to NaN or inf", c->t) : s;

@@ -238,3 +238,27 @@ def test_bearing_friction_sticks_below_peak_and_slides_on_its_table():
     assert np.max(np.abs(res["torque.tau"] - (0.5 * res["j2.a"] + res["bearing.tau"]))) < 1e-9
     # the reaction of the source acts on its support (housing): support.tau = tau
     assert np.max(np.abs(res["motor.support.tau"] - 5.0)) < 1e-12
+
+
+class TwoDiscsNoGuess(vl.Component):
+    """TwoDiscs without a start guess for the clutch's relative speed (a non-state: default start 0)."""
+
+    def __init__(self, **kw):
+        super().__init__(**kw)
+        self.j1 = Inertia(J=1.0, phi=vl.Start(0.0, fixed=True), w=vl.Start(10.0, fixed=True))
+        self.clutch = Clutch(fn_max=20.0)
+        self.j2 = Inertia(J=3.0, phi=vl.Start(0.0, fixed=True), w=vl.Start(2.0, fixed=True))
+        self.cmd = Const(k=1.0)
+        self.connect(self.j1.flange_b, self.clutch.flange_a)
+        self.connect(self.clutch.flange_b, self.j2.flange_a)
+        self.connect(self.cmd.y, self.clutch.f_normalized)
+
+
+@pytest.mark.xfail(strict=False, reason=(
+    "vlvl core: the initialization loop evaluates the discrete equations with the relations of the start "
+    "vector (w_rel = 0), not of the solved point (w_rel = -8); MSL's `initial() and w_rel < 0` is emulated "
+    "with pre(mode) == Unknown, true in that first pass only, so the clutch starts Stuck while slipping"))
+def test_clutch_initial_mode_without_start_guess():
+    res = vl.compile(TwoDiscsNoGuess()).simulate(t_end=1.0, dt_out=1e-3)
+    assert res["clutch.mode"][0] == -1
+    assert res.final("j1.w") == pytest.approx(4.0, abs=1e-6)

@@ -475,3 +475,34 @@ def test_tunable_parameter_between_steps(models, fmus, tmp_path):
                         start={"mass.s": s1, "mass.v": v1}, event_rows=False)
     ref = np.interp(1.0 + dt * np.arange(1, 101), second.t, second["mass.s"])
     assert np.max(np.abs(np.array(out) - ref)) < 1e-5 * 0.1
+
+
+class DelayedDeploy(vl.Component):
+    """A Boolean input fires a when clause; the output rises delay seconds later (a time event)."""
+
+    delay = vl.Parameter(0.1, unit="s")
+    u = vl.BooleanInput()
+    y = vl.BooleanOutput()
+    t_on = vl.Variable(1e30, discrete=True, unit="s")
+    x = vl.Variable(0.0, fixed=True)
+
+    def equations(self):
+        self.when(self.u, self.assign(self.t_on, self.time))
+        self.eq(self.y, self.time >= self.t_on + self.delay)
+        self.eq(self.der(self.x), 1.0)
+
+
+@pytest.mark.parametrize("kind", ["cs", "me"])
+def test_boolean_input_fires_when_clause(tmp_path, kind):
+    m = vl.compile(DelayedDeploy())
+    path = export_fmu(m, tmp_path / f"deploy_{kind}.fmu", kind=kind)
+    assert validate_fmu(path) == []
+    md = read_model_description(path)
+    assert next(v for v in md.modelVariables if v.name == "u").type == "Boolean"
+    inp = np.array([(0.0, False), (0.237, False), (0.237, True), (1.0, True)],
+                   dtype=[("time", float), ("u", np.bool_)])
+    r = simulate_fmu(path, stop_time=1.0, output_interval=0.01, input=inp, output=["y", "t_on"])
+    assert r["t_on"][-1] == pytest.approx(0.237, abs=1e-9)
+    t_rise = r["time"][np.flatnonzero(r["y"] > 0.5)[0]]
+    # ME: the time event at 0.337 is hit exactly; CS: seen at the next communication point
+    assert t_rise == pytest.approx(0.337 if kind == "me" else 0.34, abs=1e-9)

@@ -51,6 +51,7 @@ typedef struct {
     double h;               /* CS: current internal step */
     int jac_kept;           /* CS: c->J holds a Jacobian from an earlier point (kept across doStep) */
     int p_changed;          /* a tunable parameter was set after initialization */
+    int u_changed;          /* an input was changed after initialization (CS: event iteration at doStep) */
     double next_event_time;
     int next_event_defined;
     long n_events, n_steps, n_rejected, n_newton_fail, n_rhs, n_jac;
@@ -300,7 +301,7 @@ static fmi2Status event_iteration_(Inst *c, const double *forced, int init, int 
     if (xchanged) *xchanged = 0;
     c->dirty = 1;
     if (compute(c) == fmi2Error) return fmi2Error;
-    rel_update(r, c->g, !init && forced != NULL);
+    rel_update(r, c->g, !init);
     if (forced)
         for (i = 0; i < NR; i++)
             if (forced[i] >= 0) r[i] = forced[i];
@@ -400,7 +401,7 @@ static void set_defaults(Inst *c) {
     for (i = 0; i < NDV; i++) c->d[i] = vlvl_dv_start[i];
     c->t = 0.0; c->t_start = 0.0; c->t_stop = 0.0; c->stop_defined = 0;
     c->tol = VLVL_DEFAULT_TOL; c->tol_defined = 0;
-    c->dirty = 1; c->h = 0.0; c->jac_kept = 0; c->p_changed = 0;
+    c->dirty = 1; c->h = 0.0; c->jac_kept = 0; c->p_changed = 0; c->u_changed = 0;
     c->next_event_defined = 0;
     c->n_events = c->n_steps = c->n_rejected = c->n_newton_fail = c->n_rhs = c->n_jac = 0;
     c->state = ST_INSTANTIATED;
@@ -1141,7 +1142,10 @@ fmi2Status fmi2SetReal(fmi2Component comp, const fmi2ValueReference vr[], size_t
             if (c->p[i] != value[k] && !before_init(c)) { c->p_changed = 1; c->jac_kept = 0; }
             c->p[i] = value[k];
             break;
-        case 2: c->u[i] = value[k]; break;
+        case 2:
+            if (c->u[i] != value[k] && !before_init(c)) c->u_changed = 1;
+            c->u[i] = value[k];
+            break;
         case 4:
             if (!before_init(c))
                 return ERR(c, "fmi2SetReal: %s is a state; use fmi2SetContinuousStates", vlvl_real_name[vr[k]]);
@@ -1161,6 +1165,7 @@ fmi2Status fmi2SetInteger(fmi2Component comp, const fmi2ValueReference vr[], siz
     if (!c) return fmi2Error;
     for (k = 0; k < n; k++) {
         if (vr[k] >= NINT) return ERR(c, "fmi2SetInteger: unknown value reference %u", vr[k]);
+        if (c->u[vlvl_int_index[vr[k]]] != (double)value[k] && !before_init(c)) c->u_changed = 1;
         c->u[vlvl_int_index[vr[k]]] = (double)value[k];
     }
     c->dirty = 1;
@@ -1173,6 +1178,7 @@ fmi2Status fmi2SetBoolean(fmi2Component comp, const fmi2ValueReference vr[], siz
     if (!c) return fmi2Error;
     for (k = 0; k < n; k++) {
         if (vr[k] >= NBOOL) return ERR(c, "fmi2SetBoolean: unknown value reference %u", vr[k]);
+        if (c->u[vlvl_bool_index[vr[k]]] != (value[k] ? 1.0 : 0.0) && !before_init(c)) c->u_changed = 1;
         c->u[vlvl_bool_index[vr[k]]] = value[k] ? 1.0 : 0.0;
     }
     c->dirty = 1;
@@ -1435,13 +1441,16 @@ fmi2Status fmi2DoStep(fmi2Component comp, fmi2Real currentCommunicationPoint, fm
                    currentCommunicationPoint, c->t);
     c->t = currentCommunicationPoint;
     c->dirty = 1;
-    if (c->p_changed) {   /* new parameter values: re-solve and update relations and discrete variables */
+    if (c->p_changed || c->u_changed) {
+        /* new parameters or inputs (an input step is a time event, like a breakpoint in simulate):
+         * re-solve, update relations and discrete variables, fire when clauses */
         int xch;
-        fmi2Status s = event_iteration(c, NULL, 0, &xch);
-        logmsg(c, fmi2OK, "logEvents", "t = %.17g: parameters changed", c->t);
+        fmi2Status s;
+        logmsg(c, fmi2OK, "logEvents", "t = %.17g: %s changed", c->t, c->p_changed ? "parameters" : "inputs");
+        s = event_iteration(c, NULL, 0, &xch);
         if (s != fmi2OK) return s;
-        c->p_changed = 0;
-        c->h = 0.0;
+        if (c->p_changed || xch) c->h = 0.0;
+        c->p_changed = c->u_changed = 0;
     }
     {
         fmi2Status s = compute(c);   /* inputs may have changed */

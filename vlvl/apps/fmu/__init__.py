@@ -5,8 +5,8 @@
 * ``modelDescription.xml`` (variables with units, descriptions, causality, variability, initial,
   start values; ModelStructure with dependencies from the CasADi sparsity; DefaultExperiment),
 * ``sources/``: the generic C wrapper ``vlvl_fmu.c`` (FMI functions, Newton for implicit algebraic
-  unknowns, event iteration, and for Co-Simulation an embedded TR-BDF2 integrator with event
-  location), the CasADi-generated model functions ``vlvl_model.c/.h``, the model data header
+  unknowns, event iteration, and for Co-Simulation an embedded Radau IIA (or TR-BDF2) integrator
+  with event location), the CasADi-generated model functions ``vlvl_model.c/.h``, the model data header
   ``model_data.h`` and the FMI 2.0 headers, so the binary can be rebuilt on any platform,
 * ``binaries/<platform>/<modelIdentifier>.so`` built here with the system C compiler.
 
@@ -62,9 +62,9 @@ def export_fmu(model, path, fmi_version: str = "2.0", kind: str = "cs", *, model
 
     Returns the path written.
 
-    Limitations (raised or documented): the state selection is fixed to the one at the default
-    initial point (no dynamic state selection); initial equations are solved only at export time;
-    parameters are ``fixed`` (changeable before initialization only).
+    Limitations (documented in docs/simulink.md): the state selection is fixed to the one at the
+    default initial point (no dynamic state selection); initial equations and guess starts are
+    solved only at export time (for the default parameters); FMU state get/set is not provided.
     """
     if str(fmi_version) not in ("2", "2.0"):
         raise FmuExportError(f"FMI version {fmi_version} is not supported; use fmi_version='2.0'")

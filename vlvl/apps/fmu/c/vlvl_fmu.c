@@ -1094,7 +1094,7 @@ fmi2Status fmi2GetInteger(fmi2Component comp, const fmi2ValueReference vr[], siz
     size_t k;
     if (!c) return fmi2Error;
     for (k = 0; k < n; k++) {
-        if (vr[k] >= NINT) return ERR(c, "fmi2GetInteger: unknown value reference %u", vr[k]);
+        if ((long)vr[k] >= (long)NINT) return ERR(c, "fmi2GetInteger: unknown value reference %u", vr[k]);
         value[k] = (fmi2Integer)c->u[vlvl_int_index[vr[k]]];
     }
     return fmi2OK;
@@ -1105,7 +1105,7 @@ fmi2Status fmi2GetBoolean(fmi2Component comp, const fmi2ValueReference vr[], siz
     size_t k;
     if (!c) return fmi2Error;
     for (k = 0; k < n; k++) {
-        if (vr[k] >= NBOOL) return ERR(c, "fmi2GetBoolean: unknown value reference %u", vr[k]);
+        if ((long)vr[k] >= (long)NBOOL) return ERR(c, "fmi2GetBoolean: unknown value reference %u", vr[k]);
         value[k] = c->u[vlvl_bool_index[vr[k]]] != 0.0 ? fmi2True : fmi2False;
     }
     return fmi2OK;
@@ -1164,7 +1164,7 @@ fmi2Status fmi2SetInteger(fmi2Component comp, const fmi2ValueReference vr[], siz
     size_t k;
     if (!c) return fmi2Error;
     for (k = 0; k < n; k++) {
-        if (vr[k] >= NINT) return ERR(c, "fmi2SetInteger: unknown value reference %u", vr[k]);
+        if ((long)vr[k] >= (long)NINT) return ERR(c, "fmi2SetInteger: unknown value reference %u", vr[k]);
         if (c->u[vlvl_int_index[vr[k]]] != (double)value[k] && !before_init(c)) c->u_changed = 1;
         c->u[vlvl_int_index[vr[k]]] = (double)value[k];
     }
@@ -1177,7 +1177,7 @@ fmi2Status fmi2SetBoolean(fmi2Component comp, const fmi2ValueReference vr[], siz
     size_t k;
     if (!c) return fmi2Error;
     for (k = 0; k < n; k++) {
-        if (vr[k] >= NBOOL) return ERR(c, "fmi2SetBoolean: unknown value reference %u", vr[k]);
+        if ((long)vr[k] >= (long)NBOOL) return ERR(c, "fmi2SetBoolean: unknown value reference %u", vr[k]);
         if (c->u[vlvl_bool_index[vr[k]]] != (value[k] ? 1.0 : 0.0) && !before_init(c)) c->u_changed = 1;
         c->u[vlvl_bool_index[vr[k]]] = value[k] ? 1.0 : 0.0;
     }

@@ -1,0 +1,122 @@
+"""GenericVehicle and Callisto: closed-form rigid-body checks, slot contracts, registry and CLI."""
+import numpy as np
+import pytest
+
+import vlvl
+from vlvl.multibody.frames import axes_rotations, from_Q
+from vlvl.vehicles import Callisto, GenericVehicle, NoContact, NoLegs
+
+G = 9.80665
+
+
+def _inputs(thrust=(0.0, 0.0, 0.0), F_rcs=(0.0, 0.0, 0.0), T_rcs=(0.0, 0.0, 0.0)):
+    return {"Thrust": list(thrust), "beta1": 0.0, "beta2": 0.0, "deployCmd": False,
+            "F_rcs": list(F_rcs), "T_rcs": list(T_rcs)}
+
+
+@pytest.fixture(scope="module")
+def generic_model():
+    return vlvl.compile(GenericVehicle())
+
+
+def _R(angles):
+    return np.array(vlvl.ca.DM(axes_rotations((3, 2, 1), angles)))
+
+
+def test_free_fall_matches_closed_form():
+    v0 = np.array([3.0, -1.0, 20.0])
+    r0 = np.array([0.0, 5.0, 100.0])
+    model = vlvl.compile(GenericVehicle(r_0_start=list(r0), v_0_start=list(v0),
+                                        angles_start=[0.3, 0.2, -0.1], w_0_start=[0.0, 0.0, 0.4]))
+    res = model.simulate(t_end=3.0, dt_out=0.05, inputs=_inputs(), rtol=1e-10, atol=1e-10)
+    t = res.t
+    # the centre of mass follows the parabola (F_S's origin also turns about it: w != 0)
+    r_cm = res["bus.mass.r_CM"][0]
+    r = np.array([r0_ + np.array(vlvl.ca.DM(from_Q(q))).T @ r_cm
+                  for r0_, q in zip(res["body.r_0"], res["bus.kinematics.Q"])])
+    rc0 = r[0]
+    vc0 = v0 + np.cross(_R([0.3, 0.2, -0.1]).T @ (_R([0.3, 0.2, -0.1]) @ [0.0, 0.0, 0.4]),
+                        r[0] - r0)
+    exact = rc0 + np.outer(t, vc0) - 0.5 * G * np.outer(t ** 2, [0.0, 0.0, 1.0])
+    err = np.max(np.abs(r - exact))
+    assert err < 1e-6, err
+    # weightless: the sensed (non-gravitational) acceleration of the centre of mass is zero
+    a, w, z = res["bus.kinematics.a"], res["bus.kinematics.w"], res["bus.kinematics.z"]
+    a_cm = a + np.cross(z, r_cm) + np.cross(w, np.cross(w, r_cm))
+    assert np.max(np.abs(a_cm)) < 1e-8
+
+
+def test_axial_thrust_through_com_gives_f_over_m_without_rotation(generic_model):
+    m = generic_model.parameters()["dryBody.m"]
+    F = 15000.0
+    res = generic_model.simulate(t_end=2.0, dt_out=0.05, inputs=_inputs(thrust=(0.0, 0.0, F)))
+    a = F / m - G
+    assert np.max(np.abs(res["body.r_0[3]"] - 0.5 * a * res.t ** 2)) < 1e-7
+    assert np.max(np.abs(res["bus.kinematics.a[3]"] - F / m)) < 1e-9
+    assert np.max(np.abs(res["bus.kinematics.w"])) < 1e-12
+    assert np.max(np.abs(res["bus.kinematics.euler"])) < 1e-12
+
+
+def test_axial_thrust_on_tilted_vehicle_follows_the_body_axis():
+    angles = [0.0, 0.2, 0.1]
+    model = vlvl.compile(GenericVehicle(angles_start=angles))
+    m = model.parameters()["dryBody.m"]
+    F = 12000.0
+    res = model.simulate(t_end=1.0, dt_out=0.05, inputs=_inputs(thrust=(0.0, 0.0, F)))
+    a_w = _R(angles).T @ np.array([0.0, 0.0, F / m]) - np.array([0.0, 0.0, G])
+    exact = 0.5 * np.outer(res.t ** 2, a_w)
+    assert np.max(np.abs(res["body.r_0"] - exact)) < 1e-7
+    assert np.max(np.abs(res["bus.kinematics.w"])) < 1e-12
+
+
+def test_off_axis_thrust_gives_analytic_angular_acceleration(generic_model):
+    p = generic_model.parameters()
+    m = p["dryBody.m"]
+    I = np.diag([p["dryBody.I_11"], p["dryBody.I_22"], p["dryBody.I_33"]])
+    r_cm = np.array([p[f"dryBody.r_CM[{i}]"] for i in (1, 2, 3)])
+    r_g = np.array([p[f"r_gimbal[{i}]"] for i in (1, 2, 3)])
+    F = np.array([300.0, -200.0, 9000.0])
+    res = generic_model.simulate(t_end=0.2, dt_out=0.01, inputs=_inputs(thrust=F))
+    z_exact = np.linalg.solve(I, np.cross(r_g - r_cm, F))
+    z0 = res["bus.kinematics.z"][0]
+    assert np.max(np.abs(z0 - z_exact)) < 1e-9 * max(1.0, np.max(np.abs(z_exact)))
+    # acceleration of the F_S origin at t = 0 (w = 0): a_cm + z x (r_0 - r_cm)
+    a_cm = F / m
+    a_origin = a_cm + np.cross(z_exact, -r_cm)
+    assert np.max(np.abs(res["bus.kinematics.a"][0] - a_origin)) < 1e-8
+    # small-time rotation: w ~ z t (gyroscopic terms are second order)
+    w = res["bus.kinematics.w"]
+    k = 5
+    assert np.max(np.abs(w[k] - z_exact * res.t[k])) < 1e-3 * np.max(np.abs(z_exact)) * res.t[k]
+
+
+def test_rcs_torque_spins_about_the_com(generic_model):
+    p = generic_model.parameters()
+    T = np.array([0.0, 0.0, 30.0])
+    res = generic_model.simulate(t_end=1.0, dt_out=0.1, inputs=_inputs(T_rcs=T))
+    w3 = res["bus.kinematics.w[3]"]
+    assert np.max(np.abs(w3 - T[2] / p["dryBody.I_33"] * res.t)) < 1e-9
+
+
+def test_wrong_slot_variant_is_rejected_with_the_slot_name():
+    with pytest.raises(vlvl.SlotError, match=r"tvc.*NoLegs.*TvcContract"):
+        GenericVehicle(tvc=NoLegs())
+    with pytest.raises(vlvl.SlotError, match=r"legsAssembly.*NoContact"):
+        GenericVehicle(legsAssembly=NoContact())
+    with pytest.raises(vlvl.SlotError, match=r"tanksAssembly"):
+        GenericVehicle(tanksAssembly=NoLegs())
+
+
+def test_callisto_compiles_and_simulates_one_second():
+    vehicle = Callisto()
+    assert vehicle.enableLegs and vehicle.enableTvc
+    assert Callisto(enable_legs=False).enableLegs is False
+    assert Callisto(enable_tvc=False).enableTvc is False
+    model = vlvl.compile(vehicle)
+    m0 = model.parameters()["dryBody.m"]
+    res = model.simulate(t_end=1.0, dt_out=0.01, inputs=_inputs(thrust=(0.0, 0.0, 40.0e3)))
+    assert res.t[-1] == pytest.approx(1.0)
+    m = res["bus.mass.m"][-1]
+    assert m >= m0
+    assert np.isfinite(res["bus.kinematics.r_0[3]"][-1])
+    assert res["bus.kinematics.r_0[3]"][-1] > 0.0   # T/W > 1

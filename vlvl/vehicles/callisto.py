@@ -1,0 +1,97 @@
+"""Callisto: the CALLISTO reusable demonstrator (DLR/CNES/JAXA) on the GenericVehicle architecture
+(paper §3.1, Fig. 11-12, §8).
+
+Public figures (``../shared/refdata/callisto/CALLISTO_public_data.md``): height 13 m, diameter
+1.1 m, lift-off mass "around four tonnes", one JAXA LOX/LH2 engine of 40 kN, TVC by gimballing the
+engine with 2 EMAs, RCS on the Vehicle Equipment Bay, sections from the bottom: aft bay (engine and
+legs), LH2 tank, LOX tank, VEB, fairing. Everything else is **assumed** (no public source):
+plausible engineering values, listed with their reasoning in ``docs/callisto.md``.
+
+Assumed values (F_S at the base on the axis, ``z`` towards the nose):
+
+=================================  =====================  ==========================================
+quantity                           value                  status
+=================================  =====================  ==========================================
+height, diameter                   13 m, 1.1 m            public
+lift-off mass                      about 4000 kg          public (approximate)
+engine thrust (max)                40 kN                  public
+dry mass ``m_dry``                 2600 kg                assumed (4000 kg minus 1400 kg propellant)
+dry centre of mass                 z = 4.0 m              assumed (engine, legs, aft bay heavy)
+dry inertia about dry CoM          I_11 = I_22 = 30 000,  assumed (slender 13 m body, mass low)
+                                   I_33 = 500 kg.m2
+gimbal point ``r_gimbal``          z = 1.2 m              assumed
+RCS point ``r_rcs`` (VEB)          z = 8.5 m              assumed
+propellant at lift-off             LOX 1185 kg,           assumed (1400 kg, mixture ratio 5.5)
+                                   LH2 215 kg
+tank inner radius                  0.52 m (both)          assumed (1.1 m minus wall/insulation)
+LH2 tank bottom, length            z = 2.6 m, 3.8 m       assumed (aft bay 0-2.5 m)
+LOX tank bottom, length            z = 6.6 m, 1.4 m       assumed (above LH2, below the VEB)
+slosh modes                        one per tank           paper §8.1
+=================================  =====================  ==========================================
+
+The tanks are filled in by the tanks library when its ``TanksAssembly`` is available (see
+``CALLISTO_TANKS``); until then the slot holds ``NoTanks`` and the vehicle is its dry structure.
+
+Flags (structural, paper Fig. 11): ``enableLegs`` / ``enable_legs`` and ``enableTvc`` /
+``enable_tvc`` choose the legs and TVC variants. The legs and TVC libraries are later issues, so
+both flags currently select the ``NoLegs`` / ``NoTvc`` variants; they keep their meaning (a
+``legsAssembly=`` or ``tvc=`` argument fills the slot explicitly).
+"""
+from __future__ import annotations
+
+from ..core import Parameter
+from ..core.errors import ModelDefinitionError
+from .generic_vehicle import GenericVehicle
+from .interfaces import NoLegs, NoTvc
+
+#: Assumed tank layout (see the module docstring and docs/callisto.md): name -> parameters.
+CALLISTO_TANKS = {
+    "LH2": dict(r_tank=[0.0, 0.0, 2.6], radius=0.52, length=3.8, density=70.85, m_liq=215.0),
+    "LOX": dict(r_tank=[0.0, 0.0, 6.6], radius=0.52, length=1.4, density=1141.0, m_liq=1185.0),
+}
+#: Assumed dry structure.
+CALLISTO_DRY_BODY = dict(m=2600.0, r_CM=[0.0, 0.0, 4.0], I_11=30000.0, I_22=30000.0, I_33=500.0)
+#: Public figures.
+CALLISTO_HEIGHT = 13.0          # m
+CALLISTO_DIAMETER = 1.1         # m
+CALLISTO_LIFTOFF_MASS = 4000.0  # kg, "around four tonnes"
+CALLISTO_MAX_THRUST = 40.0e3    # N
+
+
+def callisto_tanks():
+    """The default tanks variant of Callisto: LOX and LH2 with one slosh mode each when the tanks
+    library provides ``TanksAssembly``; ``NoTanks`` otherwise."""
+    from ..tanks.interfaces import NoTanks
+    return NoTanks()
+
+
+class Callisto(GenericVehicle):
+    """CALLISTO on :class:`GenericVehicle` (inputs ``Thrust[3]`` N, ``deployCmd``, ``beta1``/``beta2`` rad,
+    RCS ``F_rcs``/``T_rcs``); see the module docstring for the public and assumed values.
+
+    Parameters
+    ----------
+    enableLegs, enableTvc : bool (structural)
+        Paper flags; snake_case aliases ``enable_legs``, ``enable_tvc``.
+    """
+
+    DRY_BODY = CALLISTO_DRY_BODY
+    R_GIMBAL = [0.0, 0.0, 1.2]
+    R_RCS = [0.0, 0.0, 8.5]
+
+    enableLegs = Parameter(True, structural=True, description="Include the landing legs")  # noqa: N815
+    enableTvc = Parameter(True, structural=True, description="Include the TVC system")  # noqa: N815
+
+    def __init__(self, enable_legs=None, enable_tvc=None, **kw):
+        for alias, name, value in (("enable_legs", "enableLegs", enable_legs),
+                                   ("enable_tvc", "enableTvc", enable_tvc)):
+            if value is not None:
+                if name in kw and bool(kw[name]) != bool(value):
+                    raise ModelDefinitionError(f"Callisto: {alias}={value!r} contradicts {name}={kw[name]!r}")
+                kw[name] = bool(value)
+        kw.setdefault("tanksAssembly", callisto_tanks)
+        # enableLegs/enableTvc = False always select the none variants; True will select LegsAssembly /
+        # TvcSystemV1 once those libraries exist (later issues) and selects the none variants until then
+        kw.setdefault("legsAssembly", NoLegs)
+        kw.setdefault("tvc", NoTvc)
+        super().__init__(**kw)

@@ -1,0 +1,205 @@
+"""GenericVehicle: the architecture every vehicle extends (paper §3, §3.1, Fig. 9).
+
+Frames (see ``vlvl/buses/vehicle_bus.py``): world ``F_W`` with ``z`` up and gravity along ``-z``;
+body-fixed structure frame ``F_S`` at the base of the vehicle on its axis, ``z_S`` towards the
+nose. The 6-DOF motion is carried by the free root ``body`` (massless; its frame *is* F_S, states
+``body.r_0``, ``body.v_0``, ``body.Q``, ``body.w_a``); every mass (dry structure, liquid, legs)
+and every load (thrust, RCS, contact) attaches to F_S.
+"""
+from __future__ import annotations
+
+import casadi as ca
+
+from ..blocks.sources import BooleanConstant
+from ..buses import MassPropertiesAggregator, VehicleBus, VehicleStateSensor
+from ..core import BooleanInput, Component, Parameter, Port, RealInput, Slot
+from ..multibody import Body, FixedTranslation, VectorConstant, World
+from ..multibody.frames import Frame_b
+from ..tanks.interfaces import NoTanks, TanksAssemblyContract
+from .dry_body import DryBody
+from .interfaces import ContactContract, LegsContract, NoContact, NoLegs, NoTvc, TvcContract
+
+ZERO3 = [0.0, 0.0, 0.0]
+
+
+class FrameForce(Component):
+    """Force (and optionally torque) acting on the frame it is attached to, resolved in that frame.
+
+    Ports
+    -----
+    frame_b : Frame
+    force : RealInput (N, 3)
+        Force acting at the origin of frame_b, resolved in frame_b.
+    torque : RealInput (N.m, 3), only with ``withTorque=True``
+        Torque acting on frame_b, resolved in frame_b.
+    """
+
+    frame_b = Port(Frame_b, "Frame the load acts on")
+    force = RealInput(shape=(3,), unit="N", description="Force resolved in frame_b")
+    withTorque = Parameter(False, structural=True, description="Also apply a torque input")  # noqa: N815
+
+    def __init__(self, **kw):
+        super().__init__(**kw)
+        if self.withTorque:
+            self.torque = RealInput(shape=(3,), unit="N.m", description="Torque resolved in frame_b")
+
+    def equations(self):
+        self.eq(self.frame_b.f, -self.force)
+        self.eq(self.frame_b.t, -self.torque if self.withTorque else ca.SX.zeros(3))
+
+
+def _default_tanks():
+    """Default variant of the tanks slot (the tanks library's default, NoTanks for GenericVehicle)."""
+    return NoTanks()
+
+
+class GenericVehicle(Component):
+    """Architecture of a vertical-landing vehicle; complete and simulatable with its defaults.
+
+    Contents: ``world`` (the explicit environment: uniform gravity along ``-z_W``), ``body`` (free
+    6-DOF root, massless, frame F_S), ``dryBody`` (:class:`~vlvl.vehicles.DryBody`), the slots
+    ``tanksAssembly`` (``TanksAssemblyContract``, default ``NoTanks``), ``tvc`` (``NoTvc``),
+    ``legsAssembly`` (``NoLegs``), ``contact`` (``NoContact``), the engine thrust applied at the
+    gimbal point through the TVC's engine frame, the RCS force/torque at the RCS point, and the
+    output bus ``bus`` (:class:`~vlvl.buses.VehicleBus`, every quantity in F_S).
+
+    Inputs
+    ------
+    Thrust : RealInput (N, 3)
+        Engine thrust resolved in the engine frame (with ``NoTvc`` the engine frame is parallel to
+        F_S: ``Thrust[3] > 0`` pushes towards the nose), acting at the gimbal point ``r_gimbal``.
+    beta1, beta2 : RealInput (rad)
+        Gimbal angle commands, passed to the TVC slot (ignored by ``NoTvc``).
+    deployCmd : BooleanInput
+        Legs deployment command, passed to the legs slot (ignored by ``NoLegs``).
+    F_rcs : RealInput (N, 3)
+        RCS force resolved in F_S, acting at ``r_rcs``.
+    T_rcs : RealInput (N.m, 3)
+        RCS torque resolved in F_S (pure couple).
+    suppressSloshing : BooleanInput, only with ``suppressSloshingInput=True``
+        Passed to the tanks assembly; otherwise the tanks get a constant ``false``.
+
+    Parameters
+    ----------
+    r_gimbal : m
+        Engine gimbal point in F_S.
+    r_rcs : m
+        Point of application of the RCS force in F_S.
+    r_0_start, v_0_start : m, m/s (structural)
+        Initial position and velocity of the F_S origin, world.
+    angles_start : rad (structural)
+        Initial Euler angles 3-2-1 ``{psi, theta, phi}`` (same convention as ``bus.kinematics.euler``).
+    w_0_start : rad/s (structural)
+        Initial angular velocity, resolved in world.
+    suppressSloshingInput : bool (structural)
+        Expose ``suppressSloshing`` as a top-level input.
+    dryBody : dict (constructor keyword)
+        Parameter values of :class:`DryBody` (``m``, ``r_CM``, ``I_11`` ...); class default
+        ``DRY_BODY``.
+
+    Output bus
+    ----------
+    ``bus.kinematics.*``, ``bus.mass.*`` (dry + liquid; the liquid is counted as a point mass at its
+    centre of mass because the tanks bus carries no liquid inertia), ``bus.tanks.*`` (the tanks
+    assembly's bus), ``bus.tvc.*``, ``bus.legs.*``, ``bus.contact.*``.
+    """
+
+    DRY_BODY: dict = {}
+    R_GIMBAL = [0.0, 0.0, 0.5]
+    R_RCS = [0.0, 0.0, 4.0]
+
+    tanksAssembly = Slot(TanksAssemblyContract, default=_default_tanks,  # noqa: N815
+                         description="Propellant tanks with slosh analogs")
+    tvc = Slot(TvcContract, default=NoTvc, description="Thrust vector control")
+    legsAssembly = Slot(LegsContract, default=NoLegs, description="Landing legs")  # noqa: N815
+    contact = Slot(ContactContract, default=NoContact, description="Ground contact")
+
+    Thrust = RealInput(shape=(3,), unit="N", description="Engine thrust resolved in the engine frame")
+    beta1 = RealInput(unit="rad", description="Gimbal angle command 1")
+    beta2 = RealInput(unit="rad", description="Gimbal angle command 2")
+    deployCmd = BooleanInput(description="Legs deployment command")  # noqa: N815
+    F_rcs = RealInput(shape=(3,), unit="N", description="RCS force resolved in F_S, at r_rcs")
+    T_rcs = RealInput(shape=(3,), unit="N.m", description="RCS torque resolved in F_S")
+    bus = Port(VehicleBus, "Vehicle output bus (all quantities in the structure frame F_S)")
+
+    r_gimbal = Parameter(None, unit="m", shape=(3,), description="Engine gimbal point in F_S")
+    r_rcs = Parameter(None, unit="m", shape=(3,), description="RCS force application point in F_S")
+    r_0_start = Parameter(ZERO3, structural=True, description="Initial position of F_S (world)")
+    v_0_start = Parameter(ZERO3, structural=True, description="Initial velocity of F_S (world)")
+    angles_start = Parameter(ZERO3, structural=True, description="Initial Euler angles 3-2-1 {psi, theta, phi}")
+    w_0_start = Parameter(ZERO3, structural=True, description="Initial angular velocity (world)")
+    suppressSloshingInput = Parameter(False, structural=True,  # noqa: N815
+                                      description="Expose suppressSloshing as an input")
+
+    def __init__(self, dryBody=None, **kw):  # noqa: N803
+        kw.setdefault("r_gimbal", list(self.R_GIMBAL))
+        kw.setdefault("r_rcs", list(self.R_RCS))
+        super().__init__(**kw)
+        self.world = World(n=[0.0, 0.0, -1.0])
+        self.body = Body(free=True, m=0.0, r_CM=ZERO3, I_11=0.0, I_22=0.0, I_33=0.0,
+                         r_0_start=list(self.r_0_start), v_0_start=list(self.v_0_start),
+                         angles_start=list(self.angles_start), sequence_start=(3, 2, 1),
+                         w_0_start=list(self.w_0_start))
+        dry = dict(self.DRY_BODY)
+        dry.update(dryBody or {})
+        self.dryBody = DryBody(**dry)
+        self.gimbal = FixedTranslation(r=self.r_gimbal)
+        self.engine = FrameForce()
+        self.rcsMount = FixedTranslation(r=self.r_rcs)
+        self.rcs = FrameForce(withTorque=True)
+        self.states = VehicleStateSensor(quaternionFromFrame=False)
+        self.massProperties = MassPropertiesAggregator(nParts=2)
+        self.liquidInertia = VectorConstant(k=[0.0] * 6)
+
+        F_S = self.body.frame_a
+        self.connect(F_S, self.dryBody.frame_a, self.tanksAssembly.frame_a, self.legsAssembly.frame_struct,
+                     self.contact.frame_struct, self.states.frame_struct, self.gimbal.frame_a,
+                     self.rcsMount.frame_a)
+        self.connect(self.world.frame_b, self.contact.frame_ground)
+        # engine and TVC
+        self.connect(self.gimbal.frame_b, self.tvc.frame_mount)
+        self.connect(self.tvc.frame_engine, self.engine.frame_b)
+        self.connect(self.Thrust, self.engine.force)
+        self.connect(self.beta1, self.tvc.beta1)
+        self.connect(self.beta2, self.tvc.beta2)
+        # RCS
+        self.connect(self.rcsMount.frame_b, self.rcs.frame_b)
+        self.connect(self.F_rcs, self.rcs.force)
+        self.connect(self.T_rcs, self.rcs.torque)
+        # legs
+        self.connect(self.deployCmd, self.legsAssembly.deployCmd)
+        # tanks
+        if self.suppressSloshingInput:
+            self.suppressSloshing = BooleanInput(description="Drive the slosh pendula to neutral and hold them")
+            self.connect(self.suppressSloshing, self.tanksAssembly.suppressSloshing)
+        else:
+            self.noSuppression = BooleanConstant(k=False)
+            self.connect(self.noSuppression.y, self.tanksAssembly.suppressSloshing)
+        self.connect_tank_flows()
+        # output bus
+        self.states.connect_to(self, self.bus)
+        self.massProperties.connect_to(self, self.bus)
+        self.connect(self.tanksAssembly.bus, self.bus.tanks)
+        self.connect(self.tvc.bus, self.bus.tvc)
+        self.connect(self.legsAssembly.bus, self.bus.legs)
+        self.connect(self.contact.bus, self.bus.contact)
+        mp = self.massProperties
+        self.connect(self.dryBody.mass, mp.m_1)
+        self.connect(self.dryBody.centreOfMass, mp.r_CM_1)
+        self.connect(self.dryBody.inertia, mp.I_1)
+        self.connect(self.tanksAssembly.bus.m_liq_total, mp.m_2)
+        self.connect(self.tanksAssembly.bus.r_CM_liq, mp.r_CM_2)
+        self.connect(self.liquidInertia.y, mp.I_2)
+
+    def connect_tank_flows(self):
+        """Connect the tanks' mass-flow input (none for ``NoTanks``); vehicles with tanks override."""
+        if int(self.tanksAssembly.nTanks) >= 1:
+            from ..core.errors import ModelDefinitionError
+            raise ModelDefinitionError(
+                f"{self._path_or_class('tanksAssembly')}: {type(self).__name__} does not connect the mass "
+                f"flow of a tanks assembly with {self.tanksAssembly.nTanks} tanks; override "
+                f"connect_tank_flows() (see Callisto)")
+
+    def equations(self):
+        Q = self.body.Q
+        self.eq(self.states.Q, Q / ca.sqrt(ca.dot(Q, Q)), "bus quaternion from the free body's state")

@@ -506,3 +506,21 @@ def test_boolean_input_fires_when_clause(tmp_path, kind):
     t_rise = r["time"][np.flatnonzero(r["y"] > 0.5)[0]]
     # ME: the time event at 0.337 is hit exactly; CS: seen at the next communication point
     assert t_rise == pytest.approx(0.337 if kind == "me" else 0.34, abs=1e-9)
+
+
+def test_differentiated_input_is_refused(tmp_path):
+    """A Position source differentiates its input; FMI inputs have no derivatives: refuse, say why."""
+    from vlvl.mechanics.translational import Position
+
+    class Forced(vl.Component):
+        s_ref = vl.RealInput(unit="m")
+
+        def __init__(self, **kw):
+            super().__init__(**kw)
+            self.pos = Position()
+            self.mass = Mass(m=1.0)
+            self.connect(self.pos.flange, self.mass.flange_a)
+            self.connect(self.s_ref, self.pos.s_ref)
+
+    with pytest.raises(vl.VlvlError, match="differentiates the input"):
+        export_fmu(vl.compile(Forced()), tmp_path / "forced.fmu")

@@ -109,6 +109,7 @@ def build_functions(model, dummies) -> FmuFunctions:
     for f in fns:
         if f.has_free():
             raise RuntimeError(f"FMU export: function {f.name()} has free symbols {f.get_free()}")
+    _check_input_derivatives(model, ca.vertcat(F, res), args)
     # structural dependencies of F on x and v with the implicit unknowns eliminated
     nF = F.numel()
 
@@ -126,3 +127,36 @@ def build_functions(model, dummies) -> FmuFunctions:
     Fx = Fx.reshape(nF, len(states))
     Fv = Fv.reshape(nF, len(real_u))
     return FmuFunctions(fns, states, zrem, elim, real_u, Fx, Fv, int(U.numel()))
+
+
+def _check_input_derivatives(model, expr, args):
+    """Refuse models that differentiate a Real input (index-raising inputs such as a Position source).
+
+    In the FMU a Real input is the constant ``c0`` of its polynomial, so its time derivatives would
+    silently be zero. A derivative shows as a nonzero sensitivity to ``c1`` at the midpoint of the
+    input window, where the polynomial value itself does not depend on ``c1``.
+    """
+    L = model.layout
+    real = [(n, idx) for (n, vt, idx, _b) in L.inputs if vt == "real"]
+    if not real or expr.numel() == 0:
+        return
+    U = L.U
+    c1 = ca.vertcat(*[L.uin[idx + 1] for _n, idx in real])
+    f = ca.Function("input_derivatives", args, [ca.jacobian(expr, c1)])
+    rng = np.random.default_rng(1)
+    vals = []
+    for a in args[:-1]:
+        vals.append(rng.uniform(0.5, 1.5, a.numel()))
+    vals[2] = np.asarray(L.p_values, dtype=float)          # parameters: defaults
+    u = rng.uniform(0.5, 1.5, U.numel())
+    u[0], u[1] = 0.0, 1.0                                   # window [0, 1]; midpoint t = 0.5
+    vals[4] = u
+    J = np.asarray(ca.DM(f(*vals, 0.5)).full())
+    bad = [n for k, (n, _i) in enumerate(real) if np.any(np.abs(J[:, k]) > 1e-12)]
+    if bad:
+        from .build import FmuExportError
+        raise FmuExportError(
+            f"model {model.name} differentiates the input(s) {', '.join(bad)} (index reduction through an "
+            "input, e.g. a Position source): FMI 2.0 inputs carry no time derivatives, so the FMU would use "
+            "zero. Filter the input through states in the model (e.g. a second-order reference filter) "
+            "before exporting.")

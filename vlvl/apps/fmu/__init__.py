@@ -28,7 +28,7 @@ from .build import (FmuExportError, cleanup, compile_binary, copy_static, genera
 from .description import KIND_CODE, build_variables, model_description, new_guid
 from .functions import build_functions
 
-__all__ = ["export_fmu", "FmuExportError"]
+__all__ = ["export_fmu", "FmuExportError", "FmuExportWarning"]
 
 
 def _identifier(name: str) -> str:
@@ -36,6 +36,25 @@ def _identifier(name: str) -> str:
     if not re.match(r"[A-Za-z_]", s):
         s = "m_" + s
     return s
+
+
+class FmuExportWarning(RuntimeWarning):
+    """The FMU works, with a documented limitation for this model."""
+
+
+def _warn_limitations(model, dummies):
+    import warnings
+    from ...core.index_reduction import selection_has_choice
+    red = model.reduced
+    if red.index_reduced and selection_has_choice(red, dummies):
+        warnings.warn(f"{model.name}: the FMU keeps the state selection of the initial point; "
+                      "model.simulate re-selects states dynamically (e.g. a pendulum passing the horizontal), "
+                      "the FMU fails with a Newton/integrator error if the selected states become singular",
+                      FmuExportWarning, stacklevel=3)
+    if model.flat.initial_equations:
+        warnings.warn(f"{model.name}: {len(model.flat.initial_equations)} initial equation(s) are solved at "
+                      "export time for the default parameters; the FMU keeps those start values when "
+                      "parameters are changed before initialization", FmuExportWarning, stacklevel=3)
 
 
 def export_fmu(model, path, fmi_version: str = "2.0", kind: str = "cs", *, model_identifier: str | None = None,
@@ -82,6 +101,7 @@ def export_fmu(model, path, fmi_version: str = "2.0", kind: str = "cs", *, model
                      progress=False, max_events=1, event_rows=False, detect_dt=None, chunk=16)
     w0, d0, u0, dummies = sim.initialize()
     w0 = np.asarray(w0, dtype=float)
+    _warn_limitations(model, dummies)
     fns = build_functions(model, dummies)
     states, zrem = fns.states, fns.zrem
     x0 = w0[states]

@@ -120,3 +120,35 @@ def test_callisto_compiles_and_simulates_one_second():
     assert m >= m0
     assert np.isfinite(res["bus.kinematics.r_0[3]"][-1])
     assert res["bus.kinematics.r_0[3]"][-1] > 0.0   # T/W > 1
+def test_registry_names_and_cli_info(capsys):
+    from vlvl.apps.cli import main
+    from vlvl.apps.scenarios import Registry
+    reg = Registry()
+    assert {"generic-vehicle", "callisto"} <= set(reg.model_names())
+    assert "callisto-slosh" in reg.scenario_names()
+    assert main(["info", "callisto"]) == 0
+    out = capsys.readouterr().out
+    assert "Callisto" in out and "body.r_0[3]" in out and "Thrust[1]" in out
+
+
+def test_callisto_slosh_scenario_phases():
+    from vlvl.apps.scenarios import Registry
+    sc = Registry().scenario("callisto-slosh")
+    res = vlvl.compile(sc.build()).simulate(t_end=sc.t_end, dt_out=0.1, params=sc.params)
+    t = res.t
+    sup = res["controller.suppressSloshing"] > 0.5
+    coast = (t > 14.6) & (t < 23.9)
+    assert np.all(sup[coast]) and not np.any(sup[(t < 13.9) | (t > 24.1)])
+    # coast: zero longitudinal (non-gravitational) acceleration; powered: T/m
+    a3 = res["vehicle.bus.kinematics.a[3]"]
+    assert np.max(np.abs(a3[coast])) < 0.05
+    assert np.all(a3[t < 13.9] > 9.0)
+    # the attitude loop tracks the tilt programme (theta about y_S, phi about x_S)
+    E = res["vehicle.bus.kinematics.euler"]
+    k = np.searchsorted(t, 13.9)
+    assert abs(E[k, 1] - res["controller.theta_ref"][k]) < 0.2 * DEG_
+    assert abs(E[k, 2] - res["controller.phi_ref"][k]) < 0.2 * DEG_
+    assert abs(E[-1, 1] - (-8.0 * DEG_)) < 0.2 * DEG_
+
+
+DEG_ = np.pi / 180.0

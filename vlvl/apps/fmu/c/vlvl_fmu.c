@@ -38,7 +38,7 @@ typedef struct {
     int stop_defined, tol_defined;
     double x[MAX1(NX)], z[MAX1(NZ)], p[MAX1(NP)], d[MAX1(ND)], u[MAX1(NU)], w[MAX1(NW)];
     double y[MAX1(NY)], xdot[MAX1(NX)], g[MAX1(NR)];
-    int dirty;
+    int dirty, y_dirty;
     /* CasADi work buffers */
     const casadi_real **arg;
     casadi_real **res;
@@ -237,14 +237,25 @@ static fmi2Status compute(Inst *c) {
         return ERR(c, "t = %.17g: Newton for the implicit algebraic unknowns does not converge", c->t);
     if (call6(c, F_WFULL, c->x, c->z, c->t, c->w, NULL, NULL, NULL) ||
         call6(c, F_DERIV, c->x, c->z, c->t, c->xdot, NULL, NULL, NULL) ||
-        call5(c, F_IND, c->w, c->d, c->t, c->g, NULL, NULL, NULL) ||
-        call5(c, F_OUT, c->w, c->d, c->t, c->y, NULL, NULL, NULL))
+        call5(c, F_IND, c->w, c->d, c->t, c->g, NULL, NULL, NULL))
         return ERR(c, "t = %.17g: evaluation of the model functions failed", c->t);
-    if (!all_finite(c->xdot, NX) || !all_finite(c->y, NY)) {
+    if (!all_finite(c->xdot, NX) || !all_finite(c->g, NR)) {
         logmsg(c, fmi2Discard, "logStatusWarning", "t = %.17g: the model evaluates to NaN or inf", c->t);
         return fmi2Discard;
     }
     c->dirty = 0;
+    c->y_dirty = 1;
+    return fmi2OK;
+}
+
+/* every recorded variable (only when asked for: fmi2GetReal) */
+static fmi2Status compute_y(Inst *c) {
+    fmi2Status s = compute(c);
+    if (s != fmi2OK) return s;
+    if (!c->y_dirty) return fmi2OK;
+    if (call5(c, F_OUT, c->w, c->d, c->t, c->y, NULL, NULL, NULL))
+        return ERR(c, "t = %.17g: evaluation of the outputs failed", c->t);
+    c->y_dirty = 0;
     return fmi2OK;
 }
 
@@ -401,7 +412,7 @@ static void set_defaults(Inst *c) {
     for (i = 0; i < NDV; i++) c->d[i] = vlvl_dv_start[i];
     c->t = 0.0; c->t_start = 0.0; c->t_stop = 0.0; c->stop_defined = 0;
     c->tol = VLVL_DEFAULT_TOL; c->tol_defined = 0;
-    c->dirty = 1; c->h = 0.0; c->jac_kept = 0; c->p_changed = 0; c->u_changed = 0;
+    c->dirty = 1; c->y_dirty = 1; c->h = 0.0; c->jac_kept = 0; c->p_changed = 0; c->u_changed = 0;
     c->next_event_defined = 0;
     c->n_events = c->n_steps = c->n_rejected = c->n_newton_fail = c->n_rhs = c->n_jac = 0;
     c->state = ST_INSTANTIATED;
@@ -1062,13 +1073,13 @@ fmi2Status fmi2GetReal(fmi2Component comp, const fmi2ValueReference vr[], size_t
     if (!c) return fmi2Error;
     if (c->state == ST_ERROR) return fmi2Error;
     if (n && (!vr || !value)) return ERR(c, "fmi2GetReal: NULL argument");
-    if (c->dirty && !before_init(c)) {
-        fmi2Status s = compute(c);
+    if (!before_init(c)) {
+        fmi2Status s = compute_y(c);
         if (s == fmi2Error) return s;
-    } else if (c->dirty) {
+    } else if (c->dirty || c->y_dirty) {
         /* before initialization: provisional values from the start values (a failure is not fatal) */
         State st = c->state;
-        if (compute(c) != fmi2OK) {
+        if (compute_y(c) != fmi2OK) {
             c->state = st;
             c->dirty = 1;
             logmsg(c, fmi2Warning, "logStatusWarning", "fmi2GetReal: values before initialization are provisional");

@@ -137,18 +137,18 @@ def test_callisto_slosh_scenario_phases():
     res = vlvl.compile(sc.build()).simulate(t_end=sc.t_end, dt_out=0.1, params=sc.params)
     t = res.t
     sup = res["controller.suppressSloshing"] > 0.5
-    coast = (t > 14.6) & (t < 23.9)
-    assert np.all(sup[coast]) and not np.any(sup[(t < 13.9) | (t > 24.1)])
+    coast = (t > 30.6) & (t < 39.9)
+    assert np.all(sup[coast]) and not np.any(sup[(t < 30.4) | (t > 40.1)])
     # coast: zero longitudinal (non-gravitational) acceleration; powered: T/m
     a3 = res["vehicle.bus.kinematics.a[3]"]
     assert np.max(np.abs(a3[coast])) < 0.05
-    assert np.all(a3[t < 13.9] > 9.0)
+    assert np.all(a3[(t < 29.9) | (t > 40.6)] > 9.0)
     # the attitude loop tracks the tilt programme (theta about y_S, phi about x_S)
     E = res["vehicle.bus.kinematics.euler"]
-    k = np.searchsorted(t, 13.9)
-    assert abs(E[k, 1] - res["controller.theta_ref"][k]) < 0.2 * DEG_
-    assert abs(E[k, 2] - res["controller.phi_ref"][k]) < 0.2 * DEG_
-    assert abs(E[-1, 1] - (-8.0 * DEG_)) < 0.2 * DEG_
+    for tk, theta_ref, phi_ref in ((14.9, 4.0, 3.0), (29.9, -2.0, 0.0), (50.0, -8.0, 0.0)):
+        k = min(np.searchsorted(t, tk), len(t) - 1)
+        assert abs(E[k, 1] - theta_ref * DEG_) < 0.2 * DEG_, (tk, E[k] / DEG_)
+        assert abs(E[k, 2] - phi_ref * DEG_) < 0.2 * DEG_, (tk, E[k] / DEG_)
 
 
 DEG_ = np.pi / 180.0

@@ -227,12 +227,14 @@ class MassPropertiesAggregator(Component):
         rs = [getattr(self, f"r_CM_{k}") for k in range(1, n + 1)]
         Is = [getattr(self, f"I_{k}") for k in range(1, n + 1)]
         mt = sum(ms[1:], ms[0])
-        r = sum((mk * rk for mk, rk in zip(ms[1:], rs[1:])), ms[0] * rs[0]) / mt
+        first = sum((mk * rk for mk, rk in zip(ms[1:], rs[1:])), ms[0] * rs[0])
+        r = self.r_CM
         E = ca.SX.eye(3)
         It = ca.SX.zeros(3, 3)
         for mk, rk, ik in zip(ms, rs, Is):
             d = rk - r
             It = It + inertia_matrix(ik) + mk * (ca.dot(d, d) * E - d @ d.T)
         self.eq(self.m, mt)
-        self.eq(self.r_CM, r)
+        # multiplied form: no division by an unknown (a zero guess of m would give NaN)
+        self.eq(mt * r, first, "centre of mass")
         self.eq(self.I, inertia_vector(It))

@@ -12,7 +12,7 @@ import casadi as ca
 
 from ..blocks.sources import BooleanConstant
 from ..buses import MassPropertiesAggregator, VehicleBus, VehicleStateSensor
-from ..core import BooleanInput, Component, Parameter, Port, RealInput, Slot
+from ..core import BooleanInput, Component, Parameter, Port, RealInput, RealOutput, Slot
 from ..multibody import Body, FixedTranslation, VectorConstant, World
 from ..multibody.frames import Frame_b
 from ..tanks.interfaces import NoTanks, TanksAssemblyContract
@@ -48,6 +48,28 @@ class FrameForce(Component):
         self.eq(self.frame_b.t, -self.torque if self.withTorque else ca.SX.zeros(3))
 
 
+class VectorNorm(Component):
+    """Smooth Euclidean norm ``y = sqrt(u'u + eps^2)`` (no kink at ``u = 0``; ``eps`` = 1 mN by default,
+    i.e. the thrust magnitude is 1e-3 N when the engine is off).
+
+    Ports
+    -----
+    u : RealInput (n)
+    y : RealOutput
+    """
+
+    n = Parameter(3, structural=True, description="Size of u")
+    eps = Parameter(1.0e-3, min=0.0, description="Smoothing of the norm at zero")
+
+    def __init__(self, **kw):
+        super().__init__(**kw)
+        self.u = RealInput(shape=(int(self.n),), description="Vector")
+        self.y = RealOutput(description="Smooth norm of u")
+
+    def equations(self):
+        self.eq(self.y, ca.sqrt(ca.dot(self.u, self.u) + self.eps ** 2))
+
+
 def _default_tanks():
     """Default variant of the tanks slot (the tanks library's default, NoTanks for GenericVehicle)."""
     return NoTanks()
@@ -78,6 +100,9 @@ class GenericVehicle(Component):
         RCS torque resolved in F_S (pure couple).
     suppressSloshing : BooleanInput, only with ``suppressSloshingInput=True``
         Passed to the tanks assembly; otherwise the tanks get a constant ``false``.
+    mdot : RealInput (kg/s, nTanks), only for a tanks assembly with ``massFlow="input"``
+        Propellant mass flow leaving each tank. With ``massFlow="thrust"`` the assembly gets the
+        thrust magnitude ``|Thrust|`` instead (component ``thrustMagnitude``).
 
     Parameters
     ----------
@@ -192,13 +217,18 @@ class GenericVehicle(Component):
         self.connect(self.liquidInertia.y, mp.I_2)
 
     def connect_tank_flows(self):
-        """Connect the tanks' mass-flow input (none for ``NoTanks``); vehicles with tanks override."""
-        if int(self.tanksAssembly.nTanks) >= 1:
-            from ..core.errors import ModelDefinitionError
-            raise ModelDefinitionError(
-                f"{self._path_or_class('tanksAssembly')}: {type(self).__name__} does not connect the mass "
-                f"flow of a tanks assembly with {self.tanksAssembly.nTanks} tanks; override "
-                f"connect_tank_flows() (see Callisto)")
+        """Feed the tanks assembly's mass-flow port: ``thrust`` (``massFlow="thrust"``) gets the thrust
+        magnitude ``|Thrust|``; ``mdot`` (``massFlow="input"``) becomes the top-level input ``mdot``
+        (kg/s, one per tank); ``NoTanks`` has neither."""
+        ports = self.tanksAssembly.ports()
+        if "thrust" in ports:
+            self.thrustMagnitude = VectorNorm(n=3)
+            self.connect(self.Thrust, self.thrustMagnitude.u)
+            self.connect(self.thrustMagnitude.y, self.tanksAssembly.thrust)
+        if "mdot" in ports:
+            shape = ports["mdot"].shape
+            self.mdot = RealInput(shape=shape, unit="kg/s", description="Propellant mass flow leaving each tank")
+            self.connect(self.mdot, self.tanksAssembly.mdot)
 
     def equations(self):
         Q = self.body.Q

@@ -12,18 +12,21 @@ phases
 =========================  ============  =================================================
 phase                      time [s]      what happens
 =========================  ============  =================================================
-ascent                     0 - 14        full thrust 40 kN, TVC tilt program 0 -> 4 deg (about
-                                         ``y_S``) and 2 deg (about ``x_S``) from 3 to 7 s
-engine cut-off             14 - 14.5     thrust ramps down to zero
-coast / boostback          14.5 - 24     zero thrust: zero longitudinal (non-gravitational)
+ascent                     0 - 30        full thrust 40 kN, full tanks, at rest 1500 m above
+                                         the ground (``START_ALTITUDE``); tilt programme
+                                         (references reached in 1 s ramps): about ``y_S``
+                                         0 -> 4 deg at 5 s, -> -2 deg at 15 s; about ``x_S``
+                                         0 -> 3 deg at 8 s, -> 0 at 18 s
+engine cut-off             30 - 30.5     thrust ramps down to zero
+coast / boostback          30.5 - 40     zero thrust: zero longitudinal (non-gravitational)
                                          acceleration; ``suppressSloshing = true``; RCS turns
                                          the vehicle to -8 deg about ``y_S`` (boostback attitude)
-re-ignition                24 - 32       thrust ramps up to 30 kN in 0.5 s; suppression released
+re-ignition                40 - 50       thrust ramps up to 40 kN in 0.5 s; suppression released
 =========================  ============  =================================================
 
-Plots: normalized pendulum angles of the LH2 and LOX tanks about ``x_S`` and ``y_S`` with the
-suppression interval (``controller.suppressSloshing``, 0/1), attitude, rates, thrust and the
-longitudinal sensed acceleration.
+Plots: normalized pendulum angles of the LH2 and LOX tanks about ``x_S`` and ``y_S`` (the suppression
+interval 30.5-40 s is named in the title and drawn with the event lines; ``controller.suppressSloshing``
+has its own plot), attitude, rates, thrust and the longitudinal sensed acceleration.
 """
 from __future__ import annotations
 
@@ -37,6 +40,9 @@ from .callisto import Callisto
 from .generic_vehicle import GenericVehicle
 
 DEG = math.pi / 180.0
+#: Start altitude of the scenario (m): the assumed vehicle has T/W = 1.02 at lift-off, too little to
+#: climb and come back from a coast phase above the ground; there is no ground contact in this scenario.
+START_ALTITUDE = 1500.0
 
 
 def _ramp(t, t0, t1, y0, y1):
@@ -77,12 +83,14 @@ class AttitudeController(Component):
     phi_ref = RealOutput(unit="rad", description="Tilt reference about x_S")
 
     T_ascent = Parameter(40.0e3, unit="N", description="Ascent thrust")
-    T_reignition = Parameter(30.0e3, unit="N", description="Thrust after re-ignition")
-    t_cutoff = Parameter(14.0, unit="s", description="Engine cut-off (start of the ramp down)")
-    t_reignition = Parameter(24.0, unit="s", description="Re-ignition (start of the ramp up)")
+    T_reignition = Parameter(40.0e3, unit="N", description="Thrust after re-ignition")
+    t_cutoff = Parameter(30.0, unit="s", description="Engine cut-off (start of the ramp down)")
+    t_reignition = Parameter(40.0, unit="s", description="Re-ignition (start of the ramp up)")
     t_ramp = Parameter(0.5, unit="s", min=1e-3, description="Thrust ramp duration")
-    theta_ascent = Parameter(4.0 * DEG, unit="rad", description="Tilt about y_S in ascent")
-    phi_ascent = Parameter(2.0 * DEG, unit="rad", description="Tilt about x_S in ascent")
+    t_tilt = Parameter(1.0, unit="s", min=1e-3, description="Duration of the tilt reference ramps")
+    theta_ascent = Parameter(4.0 * DEG, unit="rad", description="Tilt about y_S from 5 s")
+    theta_dogleg = Parameter(-2.0 * DEG, unit="rad", description="Tilt about y_S from 15 s")
+    phi_ascent = Parameter(3.0 * DEG, unit="rad", description="Tilt about x_S between 8 s and 18 s")
     theta_boostback = Parameter(-8.0 * DEG, unit="rad", description="Tilt about y_S for boostback")
     I_lat = Parameter(35000.0, unit="kg.m2", description="Lateral inertia used by the controller")
     I_roll = Parameter(500.0, unit="kg.m2", description="Roll inertia used by the controller")
@@ -99,10 +107,13 @@ class AttitudeController(Component):
         T = ca.if_else(t < tr, _ramp(t, tc, tc + dt, self.T_ascent, 0.0),
                        _ramp(t, tr, tr + dt, 0.0, self.T_reignition))
         coast = ca.logic_and(t >= tc + dt, t < tr)
-        theta_r = ca.if_else(t < tc, _ramp(t, 3.0, 7.0, 0.0, self.theta_ascent),
-                             _ramp(t, tc + dt, tc + dt + 4.0, self.theta_ascent, self.theta_boostback))
-        phi_r = ca.if_else(t < tc, _ramp(t, 3.0, 7.0, 0.0, self.phi_ascent),
-                           _ramp(t, tc + dt, tc + dt + 4.0, self.phi_ascent, 0.0))
+        tt = self.t_tilt
+        theta_r = ca.if_else(
+            t < tc, _ramp(t, 5.0, 5.0 + tt, 0.0, self.theta_ascent)
+            + _ramp(t, 15.0, 15.0 + tt, 0.0, self.theta_dogleg - self.theta_ascent),
+            _ramp(t, tc + dt, tc + dt + 3.0, self.theta_dogleg, self.theta_boostback))
+        phi_r = ca.if_else(t < tc, _ramp(t, 8.0, 8.0 + tt, 0.0, self.phi_ascent)
+                           - _ramp(t, 18.0, 18.0 + tt, 0.0, self.phi_ascent), 0.0)
         psi, theta, phi = self.euler[0], self.euler[1], self.euler[2]
         w = self.w
         tau_x = self.I_lat * (-self.kp * (phi - phi_r) - self.kd * w[0])
@@ -132,7 +143,7 @@ class CallistoSloshFlight(Component):
         super().__init__(**kw)
         from ..blocks.sources import BooleanConstant, Constant
         from ..multibody import VectorConstant
-        self.vehicle = Callisto(suppressSloshingInput=True)
+        self.vehicle = Callisto(suppressSloshingInput=True, r_0_start=[0.0, 0.0, START_ALTITUDE])
         self.controller = AttitudeController()
         self.zeroAngle = Constant(k=0.0)
         self.noDeploy = BooleanConstant(k=False)
@@ -152,10 +163,11 @@ def _slosh_plots():
     sup = "controller.suppressSloshing"
     plots = []
     tanks_bus = "vehicle.tanksAssembly.bus"
-    for k, tank in enumerate(("LH2", "LOX"), start=1):
-        plots.append((f"{tank} pendulum angles about x_S and y_S, normalized (suppressSloshing shaded as 0/1)",
-                      [f"{tanks_bus}.theta1_norm[{k},1]", f"{tanks_bus}.theta1_norm[{k},2]", sup]))
+    for k, tank in enumerate(("LOX", "LH2"), start=1):
+        plots.append((f"{tank} pendulum angles about x_S, y_S / theta_max (suppressSloshing 30.5-40 s)",
+                      [f"{tanks_bus}.theta1_norm[{k},1]", f"{tanks_bus}.theta1_norm[{k},2]"]))
     plots += [
+        ("suppressSloshing (1 = pendula held at neutral)", [sup]),
         ("Attitude: Euler 3-2-1 (psi, theta, phi) and references",
          ["vehicle.bus.kinematics.euler", "controller.theta_ref", "controller.phi_ref"]),
         ("Angular rate in F_S", ["vehicle.bus.kinematics.w"]),
@@ -173,7 +185,7 @@ def _callisto_slosh() -> Scenario:
         description="Callisto closed-loop flight (paper Fig. 27): ascent, cut-off, coast/boostback with "
                     "suppressSloshing, re-ignition; LH2/LOX pendulum angles",
         build=CallistoSloshFlight,
-        t_end=32.0,
+        t_end=50.0,
         dt_out=0.02,
         plots=_slosh_plots(),
     )

@@ -74,8 +74,9 @@ def export_fmu(model, path, fmi_version: str = "2.0", kind: str = "cs", *, model
         DefaultExperiment; ``tolerance`` is also the CS integrator's relative tolerance unless the
         importer sets one with ``fmi2SetupExperiment``.
     cs_method : "auto", "radau5" or "trbdf2"
-        Co-Simulation integrator: 3-stage Radau IIA (order 5, full 3n Newton system) or TR-BDF2
-        (order 2, n x n systems). "auto" takes Radau IIA up to 60 states.
+        Co-Simulation integrator: 3-stage Radau IIA (order 5; one real and one complex n x n
+        Newton system) or TR-BDF2 (order 2; one real n x n system). "auto" is Radau IIA, which was
+        faster and more accurate in every measurement (benchmarks/bench_fmu.py).
     keep_sources : str, optional
         Directory to copy the generated sources to (for inspection).
 
@@ -121,7 +122,7 @@ def export_fmu(model, path, fmi_version: str = "2.0", kind: str = "cs", *, model
     sizes = {"NX": len(states), "NZ": len(zrem), "NW": len(L.w), "NP": len(L.p), "ND": L.nd, "NDV": len(L.dv),
              "NR": len(L.r), "NC": len(L.c), "NU": len(L.uin), "NY": len(model.output_names),
              "NV": len(fns.real_input_u), "NREAL": len(reals), "NINT": len(ints), "NBOOL": len(bools),
-             "VLVL_RADAU": int(cs_method == "radau5" or (cs_method == "auto" and len(states) <= 60))}
+             "VLVL_RADAU": int(cs_method in ("radau5", "auto"))}
     arrays = [
         ("int", "vlvl_states", states), ("int", "vlvl_zrem", zrem),
         ("double", "vlvl_x0", x0), ("double", "vlvl_z0", w0[zrem]), ("double", "vlvl_p0", L.p_values),

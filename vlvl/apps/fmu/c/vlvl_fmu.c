@@ -50,6 +50,7 @@ typedef struct {
     int *piv;
     double h;               /* CS: current internal step */
     int jac_kept;           /* CS: c->J holds a Jacobian from an earlier point (kept across doStep) */
+    double M_h;             /* CS: step size of the factorized iteration matrix (0: none) */
     int p_changed;          /* a tunable parameter was set after initialization */
     int u_changed;          /* an input was changed after initialization (CS: event iteration at doStep) */
     double next_event_time;
@@ -412,7 +413,7 @@ static void set_defaults(Inst *c) {
     for (i = 0; i < NDV; i++) c->d[i] = vlvl_dv_start[i];
     c->t = 0.0; c->t_start = 0.0; c->t_stop = 0.0; c->stop_defined = 0;
     c->tol = VLVL_DEFAULT_TOL; c->tol_defined = 0;
-    c->dirty = 1; c->y_dirty = 1; c->h = 0.0; c->jac_kept = 0; c->p_changed = 0; c->u_changed = 0;
+    c->dirty = 1; c->y_dirty = 1; c->h = 0.0; c->jac_kept = 0; c->M_h = 0.0; c->p_changed = 0; c->u_changed = 0;
     c->next_event_defined = 0;
     c->n_events = c->n_steps = c->n_rejected = c->n_newton_fail = c->n_rhs = c->n_jac = 0;
     c->state = ST_INSTANTIATED;
@@ -763,14 +764,20 @@ static fmi2Status do_step(Inst *c, double t_end) {
     const double rtol = c->tol, atol = c->tol * 1e-3;
     double *J = c->J;
     double f0[MAX1(NX)], x1[MAX1(NX)], f1[MAX1(NX)], g1[MAX1(NR)], forced[MAX1(NR)], xa[MAX1(NX)], fa[MAX1(NX)];
-    int have_J = c->jac_kept ? 2 : 0, have_M = 0, have_f0 = 0, fails = 0, careful = 1;
-    double hM = 0.0;
+    int have_J = c->jac_kept ? 2 : 0, have_M = c->jac_kept && c->M_h > 0, have_f0 = 0, fails = 0, careful = 1;
+    double hM = c->M_h;
     const double span = fmax(1.0, fabs(t_end - c->t_start));
     if (c->h <= 0.0) c->h = fmin(t_end - c->t, 1e-4 * span);
     while (c->t < t_end - 1e-13 * fmax(1.0, fabs(t_end))) {
-        double h = fmin(c->h, t_end - c->t), err = 0.0, rate = 0.0;
-        int last = 0;
-        if (t_end - c->t - h <= 1e-13 * fmax(1.0, fabs(t_end))) { h = t_end - c->t; last = 1; }
+        /* equal steps to the communication point, so that the step size (and the iteration matrix)
+         * stays the same from one communication step to the next */
+        double rem = t_end - c->t, err = 0.0, rate = 0.0, h;
+        double nst = ceil(rem / c->h - 1e-9);
+        int last;
+        if (nst < 1.0) nst = 1.0;
+        h = rem / nst;
+        if (have_M && fabs(h - hM) <= 1e-10 * hM) h = hM;
+        last = nst == 1.0;
         if (!have_f0) {
             if (rhs(c, c->x, c->t, f0)) return ERR(c, "t = %.17g: model evaluation failed", c->t);
             have_f0 = 1;
@@ -879,6 +886,7 @@ static fmi2Status do_step(Inst *c, double t_end) {
     c->t = t_end;
     c->dirty = 1;
     c->jac_kept = have_J != 0;
+    c->M_h = have_M ? hM : 0.0;
     return compute(c);
 }
 

@@ -1,6 +1,11 @@
 """Propellant tanks with pendulum slosh analogs (paper §4): parameters, Pendulum, Tank, TanksAssembly."""
 from .slosh_parameters import (CylinderSlosh, SloshMode, cylinder_slosh, cylinder_tank_table,
                                check_static_properties, derive_rigid_part)
+from .interfaces import NoTanks, TankContract, TanksAssemblyContract
+from .pendulum import Pendulum
+from .tank import Tank
+from .assembly import TanksAssembly
 
 __all__ = ["CylinderSlosh", "SloshMode", "cylinder_slosh", "cylinder_tank_table", "check_static_properties",
-           "derive_rigid_part"]
+           "derive_rigid_part", "NoTanks", "TankContract", "TanksAssemblyContract", "Pendulum", "Tank",
+           "TanksAssembly"]

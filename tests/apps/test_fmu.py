@@ -524,3 +524,18 @@ def test_differentiated_input_is_refused(tmp_path):
 
     with pytest.raises(vl.VlvlError, match="differentiates the input"):
         export_fmu(vl.compile(Forced()), tmp_path / "forced.fmu")
+
+
+def test_model_description_content(fmus):
+    """Units with SI base units, descriptions, causality/variability/initial, states and derivatives."""
+    md = read_model_description(fmus["oscillator", "cs"])
+    units = {u.name: u for u in md.unitDefinitions}
+    assert units["N"].baseUnit.kg == 1 and units["N"].baseUnit.m == 1 and units["N"].baseUnit.s == -2
+    v = {x.name: x for x in md.modelVariables}
+    assert v["spring.c"].causality == "parameter" and v["spring.c"].unit == "N/m"
+    assert v["spring.c"].description == "Spring constant" and float(v["spring.c"].start) == 40.0
+    assert v["mass.s"].initial == "exact" and float(v["mass.s"].start) == 0.1
+    assert [d.variable.name for d in md.derivatives] == ["der(mass.s)", "der(mass.v)"]
+    assert md.defaultExperiment.stopTime == "5.0"
+    deps = {d.variable.name: [x.name for x in d.dependencies] for d in md.derivatives}
+    assert deps["der(mass.s)"] == ["mass.v"] and set(deps["der(mass.v)"]) == {"mass.s", "mass.v"}

@@ -119,7 +119,8 @@ def build_variables(model, fns, x0, reinit_states):
         var = "discrete" if n in dv_names else "continuous"
         if fn in deriv_of_name:
             k = deriv_of_name[fn]
-            v = FmuVar(fn, "Real", "deriv", k, caus, "continuous", "calculated", None, unit, desc)
+            v = FmuVar(fn, "Real", "deriv", k, caus, "continuous", "calculated", None, unit,
+                       desc or f"derivative of {state_fmi[k]}")
             deriv_pos[k] = len(vars_)
         elif n in state_of_name:
             k = state_of_name[n]
@@ -147,6 +148,43 @@ def build_variables(model, fns, x0, reinit_states):
         v.vr = counters[v.vtype]
         counters[v.vtype] += 1
     return vars_, state_pos, deriv_pos
+
+
+# SI base-unit exponents (kg, m, s, A, K, mol, cd, rad) of the unit symbols vlvl uses
+_BASE = ("kg", "m", "s", "A", "K", "mol", "cd", "rad")
+_UNITS = {
+    "kg": (1, 0, 0, 0, 0, 0, 0, 0), "g": (1, 0, 0, 0, 0, 0, 0, 0), "m": (0, 1, 0, 0, 0, 0, 0, 0),
+    "s": (0, 0, 1, 0, 0, 0, 0, 0), "A": (0, 0, 0, 1, 0, 0, 0, 0), "K": (0, 0, 0, 0, 1, 0, 0, 0),
+    "mol": (0, 0, 0, 0, 0, 1, 0, 0), "cd": (0, 0, 0, 0, 0, 0, 1, 0), "rad": (0, 0, 0, 0, 0, 0, 0, 1),
+    "N": (1, 1, -2, 0, 0, 0, 0, 0), "J": (1, 2, -2, 0, 0, 0, 0, 0), "W": (1, 2, -3, 0, 0, 0, 0, 0),
+    "Pa": (1, -1, -2, 0, 0, 0, 0, 0), "Hz": (0, 0, -1, 0, 0, 0, 0, 0), "C": (0, 0, 1, 1, 0, 0, 0, 0),
+    "V": (1, 2, -3, -1, 0, 0, 0, 0), "Ohm": (1, 2, -3, -2, 0, 0, 0, 0), "F": (-1, -2, 4, 2, 0, 0, 0, 0),
+    "H": (1, 2, -2, -2, 0, 0, 0, 0), "Wb": (1, 2, -2, -1, 0, 0, 0, 0), "T": (1, 0, -2, -1, 0, 0, 0, 0),
+    "S": (-1, -2, 3, 2, 0, 0, 0, 0), "1": (0,) * 8,
+}
+_FACTOR = {"g": 1e-3}
+
+
+def base_unit(unit: str):
+    """``{exponent name: value}`` and factor of a unit string such as ``N.s/m`` or ``m/s2``; None if unknown."""
+    if not unit:
+        return None
+    exps = [0] * 8
+    factor = 1.0
+    num, *dens = unit.split("/")
+    if len(dens) > 1:
+        return None
+    for part, sign in [(num, 1)] + [(d, -1) for d in dens]:
+        for tok in part.split("."):
+            m = re.fullmatch(r"([A-Za-z]+|1)(-?\d+)?", tok.strip())
+            if not m or m.group(1) not in _UNITS:
+                return None
+            e = int(m.group(2) or 1) * sign
+            for i, b in enumerate(_UNITS[m.group(1)]):
+                exps[i] += b * e
+            factor *= _FACTOR.get(m.group(1), 1.0) ** e
+    attrs = {n: e for n, e in zip(_BASE, exps) if e}
+    return attrs, factor
 
 
 def _fmt(x: float) -> str:
@@ -201,7 +239,15 @@ def model_description(model, fns, vars_, state_pos, deriv_pos, *, guid, model_id
     if units:
         out.append('  <UnitDefinitions>')
         for u in units:
-            out.append(f'    <Unit name={quoteattr(u)}/>')
+            bu = base_unit(u)
+            if bu is None:
+                out.append(f'    <Unit name={quoteattr(u)}/>')
+                continue
+            attrs, factor = bu
+            txt = " ".join(f'{k}="{v}"' for k, v in attrs.items())
+            if factor != 1.0:
+                txt += f' factor="{factor!r}"'
+            out.append(f'    <Unit name={quoteattr(u)}><BaseUnit {txt}/></Unit>')
         out.append('  </UnitDefinitions>')
     out.append('  <LogCategories>')
     for c, d in (("logEvents", "Events: time, relations that changed, when clauses that fired"),

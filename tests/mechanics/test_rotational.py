@@ -254,11 +254,8 @@ class TwoDiscsNoGuess(vl.Component):
         self.connect(self.cmd.y, self.clutch.f_normalized)
 
 
-@pytest.mark.xfail(strict=False, reason=(
-    "vlvl core: the initialization loop evaluates the discrete equations with the relations of the start "
-    "vector (w_rel = 0), not of the solved point (w_rel = -8); MSL's `initial() and w_rel < 0` is emulated "
-    "with pre(mode) == Unknown, true in that first pass only, so the clutch starts Stuck while slipping"))
 def test_clutch_initial_mode_without_start_guess():
+    # the initialization evaluates the discrete equations with the relations of the solved point
     res = vl.compile(TwoDiscsNoGuess()).simulate(t_end=1.0, dt_out=1e-3)
     assert res["clutch.mode"][0] == -1
     assert res.final("j1.w") == pytest.approx(4.0, abs=1e-6)

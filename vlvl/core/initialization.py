@@ -102,14 +102,27 @@ def solve_initial(model, p, d, u, t0, w_start, fixed, max_iter=60, tol=1e-10):
         rs = np.where(rs > 0, rs, 1.0)
         Jn = (sp.diags(1.0 / rs) @ Js).tocsc()
         Fn = F / rs
-        A = (Jn @ Jn.T).tocsc()
-        mu = 1e-12
-        try:
-            lu = spla.splu((A + mu * sp.eye(A.shape[0])).tocsc())
-            y = lu.solve(-Fn)
-        except RuntimeError:
-            y = spla.lsqr(A, -Fn)[0]
-        dw = s * (Jn.T @ y)
+        nf, ne = Jn.shape[1], Jn.shape[0]
+        # minimum-norm step from the augmented (KKT) system [I Jn'; Jn -delta I] [y; lam] = [0; -Fn]:
+        # conditioned like Jn, not like Jn Jn' (stiff contacts next to kinematic constraints)
+        rhs = np.concatenate([np.zeros(nf), -Fn])
+        y = None
+        for delta in (0.0, 1e-14, 1e-10):    # regularize only if the system is singular
+            K = sp.bmat([[sp.eye(nf), Jn.T], [Jn, -delta * sp.eye(ne)]], format="csc")
+            try:
+                sol = spla.splu(K).solve(rhs)
+            except RuntimeError:
+                continue
+            if not np.all(np.isfinite(sol)):
+                continue
+            kkt_res = np.linalg.norm(K @ sol - rhs)
+            big = nf > 0 and np.max(np.abs(sol[:nf])) > 1e8 * max(1.0, np.max(np.abs(Fn)) if Fn.size else 1.0)
+            if kkt_res <= 1e-8 * max(1.0, np.linalg.norm(rhs)) and not big:
+                y = sol[:nf]
+                break
+        if y is None:
+            y = spla.lsqr(Jn, -Fn)[0]
+        dw = s * y
         # damped step on the scaled residual norm
         step = 1.0
         base = np.linalg.norm(F / scale_rows)

@@ -235,12 +235,15 @@ class Simulation:
                 r = r_new
                 w = np.where(np.isfinite(trial), trial, w)
                 continue
+            # relations at the solved point first: the discrete equations must see them
+            r_new = self._rel_from_g(np.asarray(m.f_ind(w, self.p, d, u0, self.t0)).ravel(), r)
+            if not np.array_equal(r_new, r):
+                r = r_new
+                continue
             dv_new, cond, _, _ = [np.asarray(x).ravel() for x in m.f_event(w, self.p, d, u0, self.t0)]
-            g = np.asarray(m.f_ind(w, self.p, self._d(dv_new, r, cond), u0, self.t0)).ravel()
-            r_new = self._rel_from_g(g, r)
-            if np.array_equal(dv_new, dv) and np.array_equal(r_new, r) and np.array_equal(cond, c):
+            if np.array_equal(dv_new, dv) and np.array_equal(cond, c):
                 break
-            dv, r, c = dv_new, r_new, cond
+            dv, c = dv_new, cond
         else:
             raise InitializationError("initialization: relations and discrete variables do not settle")
         d = self._d(dv, r, c)

@@ -539,3 +539,31 @@ def test_model_description_content(fmus):
     assert md.defaultExperiment.stopTime == "5.0"
     deps = {d.variable.name: [x.name for x in d.dependencies] for d in md.derivatives}
     assert deps["der(mass.s)"] == ["mass.v"] and set(deps["der(mass.v)"]) == {"mass.s", "mass.v"}
+
+
+class Lag(vl.Component):
+    """Two first-order lags: steady-state and y = y_start initial equations depend on parameters."""
+
+    def __init__(self, **kw):
+        super().__init__(**kw)
+        from vlvl.blocks.continuous import FirstOrder
+        from vlvl.blocks.sources import Constant
+        self.src = Constant(k=2.0)
+        self.f1 = FirstOrder(k=1.5, T=0.3, initType="SteadyState")
+        self.f2 = FirstOrder(k=1.0, T=0.5, initType="InitialOutput", y_start=0.7)
+        self.connect(self.src.y, self.f1.u)
+        self.connect(self.f1.y, self.f2.u)
+
+
+@pytest.mark.parametrize("kind", ["cs", "me"])
+def test_initial_equations_resolved_with_new_parameters(tmp_path, kind):
+    m = vl.compile(Lag())
+    assert len(m.flat.initial_equations) == 2
+    path = export_fmu(m, tmp_path / f"lag_{kind}.fmu", kind=kind, stop_time=2.0)
+    for params in ({}, {"src.k": 3.0, "f1.k": 2.0, "f2.y_start": -0.4}):
+        res = m.simulate(2.0, 0.01, params=params, event_rows=False)
+        r = simulate_fmu(path, stop_time=2.0, output_interval=0.01, output=["f1.y", "f2.y"],
+                         relative_tolerance=TOL, start_values=params)
+        assert r["f1.y"][0] == pytest.approx(res["f1.y"][0], abs=1e-12)     # steady state k_src * k
+        assert r["f2.y"][0] == pytest.approx(res["f2.y"][0], abs=1e-12)     # y_start
+        assert max(_max_rel(r, res, ["f1.y", "f2.y"]).values()) < 1e-4

@@ -11,10 +11,10 @@
 * ``binaries/<platform>/<modelIdentifier>.so`` built here with the system C compiler.
 
 The consistent initial point for the default parameters is computed in Python at export time
-(``Simulation.initialize``); at ``fmi2ExitInitializationMode`` the FMU recomputes, in C, the
-implicit algebraic unknowns by Newton, every eliminated unknown, the relations and the discrete
-variables from the (possibly changed) parameters and state start values. Initial equations other
-than fixed start values are not re-solved in C (see :func:`export_fmu`).
+(``Simulation.initialize``) and gives the state start values; at ``fmi2ExitInitializationMode`` the
+FMU recomputes, in C, from the (possibly changed) parameters and start values: the initial
+equations (minimum-norm Newton on the free states), the implicit algebraic unknowns (Newton), every
+eliminated unknown, the relations and the discrete variables (initial event iteration).
 """
 from __future__ import annotations
 
@@ -51,10 +51,7 @@ def _warn_limitations(model, dummies):
                       "model.simulate re-selects states dynamically (e.g. a pendulum passing the horizontal), "
                       "the FMU fails with a Newton/integrator error if the selected states become singular",
                       FmuExportWarning, stacklevel=3)
-    if model.flat.initial_equations:
-        warnings.warn(f"{model.name}: {len(model.flat.initial_equations)} initial equation(s) are solved at "
-                      "export time for the default parameters; the FMU keeps those start values when "
-                      "parameters are changed before initialization", FmuExportWarning, stacklevel=3)
+
 
 
 def export_fmu(model, path, fmi_version: str = "2.0", kind: str = "cs", *, model_identifier: str | None = None,
@@ -83,8 +80,8 @@ def export_fmu(model, path, fmi_version: str = "2.0", kind: str = "cs", *, model
     Returns the path written.
 
     Limitations (documented in docs/simulink.md): the state selection is fixed to the one at the
-    default initial point (no dynamic state selection); initial equations and guess starts are
-    solved only at export time (for the default parameters); FMU state get/set is not provided.
+    default initial point (no dynamic state selection); only states take start values; FMU state
+    get/set is not provided.
     """
     if str(fmi_version) not in ("2", "2.0"):
         raise FmuExportError(f"FMI version {fmi_version} is not supported; use fmi_version='2.0'")
@@ -122,7 +119,7 @@ def export_fmu(model, path, fmi_version: str = "2.0", kind: str = "cs", *, model
     sizes = {"NX": len(states), "NZ": len(zrem), "NW": len(L.w), "NP": len(L.p), "ND": L.nd, "NDV": len(L.dv),
              "NR": len(L.r), "NC": len(L.c), "NU": len(L.uin), "NY": len(model.output_names),
              "NV": len(fns.real_input_u), "NREAL": len(reals), "NINT": len(ints), "NBOOL": len(bools),
-             "VLVL_RADAU": int(cs_method in ("radau5", "auto"))}
+             "VLVL_RADAU": int(cs_method in ("radau5", "auto")), "NIE": len(model.flat.initial_equations)}
     arrays = [
         ("int", "vlvl_states", states), ("int", "vlvl_zrem", zrem),
         ("double", "vlvl_x0", x0), ("double", "vlvl_z0", w0[zrem]), ("double", "vlvl_p0", L.p_values),
@@ -138,6 +135,7 @@ def export_fmu(model, path, fmi_version: str = "2.0", kind: str = "cs", *, model
         ("double", "vlvl_pmax", [p.max if p.max is not None else 0.0 for p in fp]),
         ("int", "vlvl_pmin_set", [p.min is not None for p in fp]),
         ("int", "vlvl_pmax_set", [p.max is not None for p in fp]),
+        ("int", "vlvl_state_fixed", [bool(model.reduced.unknowns[j].fixed) for j in states]),
     ]
     work = tmpdir()
     try:

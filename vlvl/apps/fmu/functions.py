@@ -19,6 +19,7 @@ vlvl_wfull     x, z, p, d, u, t                      w (every unknown at every d
 vlvl_ind       w, p, d, u, t                         g (relation indicators)
 vlvl_event     w, p, d, u, t                         dv, cond, fire, w_new (event update)
 vlvl_out       w, p, d, u, t                         y (every recorded variable)
+vlvl_init      x, z, p, d, u, t                      initial equations, their Jacobians on x and z
 =============  ====================================  ==========================================
 
 ``v`` is the vector of the Real input values (the ``c0`` entries of ``u``).
@@ -75,6 +76,8 @@ def build_functions(model, dummies) -> FmuFunctions:
     wargs = [W, P, D, U, t]
     wnames = ["w", "p", "d", "u", "t"]
     y_w = model.f_out(W, P, D, U, t)
+    ie_w = model.f_init_eq(W, P, D, U, t)
+    ie = ca.substitute(ie_w, W, wfull) if W.numel() and ie_w.numel() else ie_w
     y = ca.substitute(y_w, W, wfull) if W.numel() else y_w
     F = ca.vertcat(xdot, y)
     real_u = [idx for (_n, vt, idx, _b) in L.inputs if vt == "real"]
@@ -105,6 +108,8 @@ def build_functions(model, dummies) -> FmuFunctions:
         ca.Function("vlvl_event", wargs, [_dense(e) for e in model.f_event(*wargs)], wnames,
                     ["dv", "cond", "fire", "w_new"]),
         ca.Function("vlvl_out", wargs, [_dense(y_w)], wnames, ["y"]),
+        ca.Function("vlvl_init", args, [_dense(ie), _dense(jac(ie, x)), _dense(jac(ie, z))], names,
+                    ["ie", "iex", "iez"]),
     ]
     for f in fns:
         if f.has_free():

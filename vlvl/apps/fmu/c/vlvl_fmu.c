@@ -52,6 +52,7 @@ typedef struct {
     int jac_kept;           /* CS: c->J holds a Jacobian from an earlier point (kept across doStep) */
     double M_h;             /* CS: step size of the factorized iteration matrix (0: none) */
     int p_changed;          /* a tunable parameter was set after initialization */
+    int x_set[MAX1(NX)];    /* start value of state k set by the importer (then held, like simulate(start=...)) */
     int u_changed;          /* an input was changed after initialization (CS: event iteration at doStep) */
     double next_event_time;
     int next_event_defined;
@@ -76,10 +77,10 @@ static void logmsg(Inst *c, fmi2Status st, const char *cat, const char *fmt, ...
 
 /* ------------------------------------------------------------------ CasADi calls */
 static const cfun_t FUNS[] = {vlvl_deriv, vlvl_res, vlvl_jacx, vlvl_jvp, vlvl_wfull, vlvl_ind, vlvl_event,
-                              vlvl_out};
+                              vlvl_out, vlvl_init};
 static const cwork_t WORKS[] = {vlvl_deriv_work, vlvl_res_work, vlvl_jacx_work, vlvl_jvp_work,
-                                vlvl_wfull_work, vlvl_ind_work, vlvl_event_work, vlvl_out_work};
-enum { F_DERIV, F_RES, F_JACX, F_JVP, F_WFULL, F_IND, F_EVENT, F_OUT, NFUN };
+                                vlvl_wfull_work, vlvl_ind_work, vlvl_event_work, vlvl_out_work, vlvl_init_work};
+enum { F_DERIV, F_RES, F_JACX, F_JVP, F_WFULL, F_IND, F_EVENT, F_OUT, F_INIT, NFUN };
 
 static int call6(Inst *c, int f, const double *x, const double *z, double t, double *r0, double *r1,
                  double *r2, double *r3) {
@@ -405,6 +406,7 @@ static void next_time_event(Inst *c) {
 /* ------------------------------------------------------------------ initialization */
 static void set_defaults(Inst *c) {
     int i;
+    for (i = 0; i < NX; i++) c->x_set[i] = 0;
     memcpy(c->x, vlvl_x0, sizeof(double) * MAX1(NX));
     memcpy(c->z, vlvl_z0, sizeof(double) * MAX1(NZ));
     memcpy(c->p, vlvl_p0, sizeof(double) * MAX1(NP));
@@ -417,6 +419,79 @@ static void set_defaults(Inst *c) {
     c->next_event_defined = 0;
     c->n_events = c->n_steps = c->n_rejected = c->n_newton_fail = c->n_rhs = c->n_jac = 0;
     c->state = ST_INSTANTIATED;
+}
+
+/* initial equations (Modelica `initial equation`, e.g. steady state or y = y_start): minimum-norm
+ * Newton on the states that are neither fixed in the model nor set by the importer,
+ * dx = -Jf^T (Jf Jf^T)^-1 F, with z eliminated through the implicit algebraic equations */
+static fmi2Status solve_initial_equations(Inst *c) {
+#if NIE > 0 && NX > 0
+    int nf = 0, it, i, j, k, ok = 0;
+    int fr[NX];
+    double F[NIE], y[NIE];
+    double *IEx, *IEz, *Jf, *K, *Jt;
+    fmi2Status st = fmi2OK;
+    for (k = 0; k < NX; k++)
+        if (!vlvl_state_fixed[k] && !c->x_set[k]) fr[nf++] = k;
+    if (nf == 0) return ERR(c, "initialization: %d initial equation(s) but no free state (every state has a "
+                               "fixed start value)", NIE);
+    IEx = (double *)c->cb.allocateMemory((size_t)(NIE * NX + NIE * MAX1(NZ) + NIE * nf + NIE * NIE + NIE * NX), sizeof(double));
+    if (!IEx) return ERR(c, "out of memory");
+    IEz = IEx + NIE * NX; Jf = IEz + NIE * MAX1(NZ); K = Jf + NIE * nf; Jt = K + NIE * NIE;
+    for (it = 0; it < 60 && st == fmi2OK; it++) {
+        double nF = 0.0, ndx = 0.0;
+        int pivl[NIE];
+        if (solve_z(c, c->x, c->z, c->t)) { st = ERR(c, "initialization: Newton for the algebraic unknowns fails"); break; }
+        if (call6(c, F_INIT, c->x, c->z, c->t, F, IEx, IEz, NULL)) { st = ERR(c, "initialization: evaluation failed"); break; }
+        for (i = 0; i < NIE; i++) nF = fmax(nF, fabs(F[i]));
+        if (!isfinite(nF)) { st = ERR(c, "initialization: the initial equations evaluate to NaN or inf"); break; }
+        memcpy(Jt, IEx, sizeof(double) * NIE * NX);
+#if NZ > 0
+        {   /* Jt = IEx - IEz Rz^-1 Rx */
+            double *Rx = c->B + MAX1(NX * NZ), *Rz = c->C, col[NZ];
+            if (call_jacx(c, c->x, c->z, c->t, NULL, NULL, Rx, Rz) || lu_factor(NZ, Rz, c->piv)) {
+                st = ERR(c, "initialization: singular algebraic equations"); break;
+            }
+            for (j = 0; j < NX; j++) {
+                int m;
+                for (m = 0; m < NZ; m++) col[m] = Rx[m + j * NZ];
+                lu_solve(NZ, Rz, c->piv, col);
+                for (i = 0; i < NIE; i++)
+                    for (m = 0; m < NZ; m++) Jt[i + j * NIE] -= IEz[i + m * NIE] * col[m];
+            }
+        }
+#endif
+        for (j = 0; j < nf; j++)
+            for (i = 0; i < NIE; i++) Jf[i + j * NIE] = Jt[i + fr[j] * NIE];
+        for (i = 0; i < NIE; i++)
+            for (k = 0; k < NIE; k++) {
+                double sum = 0.0;
+                for (j = 0; j < nf; j++) sum += Jf[i + j * NIE] * Jf[k + j * NIE];
+                K[i + k * NIE] = sum;
+            }
+        if (lu_factor(NIE, K, pivl)) {
+            st = ERR(c, "initialization: the initial equations are singular or conflict with the fixed start values");
+            break;
+        }
+        for (i = 0; i < NIE; i++) y[i] = -F[i];
+        lu_solve(NIE, K, pivl, y);
+        for (j = 0; j < nf; j++) {
+            double dx = 0.0;
+            for (i = 0; i < NIE; i++) dx += Jf[i + j * NIE] * y[i];
+            c->x[fr[j]] += dx;
+            ndx = fmax(ndx, fabs(dx) / (1.0 + fabs(c->x[fr[j]])));
+        }
+        if (ndx <= 1e-13 || (ndx <= 1e-10 && nF <= 1e-12)) { ok = 1; break; }
+    }
+    c->cb.freeMemory(IEx);
+    if (st != fmi2OK) return st;
+    if (!ok) return ERR(c, "initialization: Newton on the initial equations does not converge");
+    c->dirty = 1;
+    return fmi2OK;
+#else
+    (void)c;
+    return fmi2OK;
+#endif
 }
 
 /* consistent initial point: states take their start values, z by Newton, w reconstructed, then the
@@ -436,8 +511,15 @@ static fmi2Status initialize(Inst *c) {
         call5(c, F_IND, c->w, c->d, c->t, c->g, NULL, NULL, NULL))
         return ERR(c, "initialization: evaluation failed");
     rel_update(r, c->g, 0);
-    s = event_iteration(c, NULL, 1, NULL);
-    if (s != fmi2OK) return s;
+    for (i = 0; i < 5; i++) {   /* initial equations and relations/discrete variables until they agree */
+        double d_before[MAX1(ND)];
+        s = solve_initial_equations(c);
+        if (s != fmi2OK) return s;
+        memcpy(d_before, c->d, sizeof(double) * MAX1(ND));
+        s = event_iteration(c, NULL, 1, NULL);
+        if (s != fmi2OK) return s;
+        if (NIE == 0 || vec_equal(d_before, c->d, ND)) break;
+    }
     next_time_event(c);
     return fmi2OK;
 }
@@ -1169,6 +1251,7 @@ fmi2Status fmi2SetReal(fmi2Component comp, const fmi2ValueReference vr[], size_t
             if (!before_init(c))
                 return ERR(c, "fmi2SetReal: %s is a state; use fmi2SetContinuousStates", vlvl_real_name[vr[k]]);
             c->x[i] = value[k];
+            c->x_set[i] = 1;
             break;
         default:
             return ERR(c, "fmi2SetReal: %s is calculated and cannot be set", vlvl_real_name[vr[k]]);

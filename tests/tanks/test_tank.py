@@ -13,14 +13,14 @@ G = 9.80665
 
 
 class FixedTankRig(vl.Component):
-    """A tank fixed in the world (default World: gravity -y, tank axis +y); mdot and the flag as inputs."""
+    """A tank fixed in the world (gravity -z, tank axis +z); mdot and the flag as inputs."""
 
     mdot = vl.RealInput(unit="kg/s")
     suppress = vl.BooleanInput()
 
     def __init__(self, tank, g=G, **kw):
         super().__init__(**kw)
-        self.world = mb.World(g=g)
+        self.world = mb.World(g=g, n=[0.0, 0.0, -1.0])
         self.fixed = mb.Fixed()
         self.tank = tank
         self.connect(self.fixed.frame_b, self.tank.frame_a)
@@ -51,6 +51,43 @@ def test_cylinder_frequency_and_slosh_mass_through_the_tank(fill):
     assert abs(res["tank.fill"][0] - fill) < 1e-12
 
 
+class ThrustedStage(vl.Component):
+    """No gravity: a stage sliding along its axis (z) pushed by a constant force, carrying a tank."""
+
+    force = vl.RealInput(shape=(3,), unit="N")
+    mdot = vl.RealInput(unit="kg/s")
+
+    def __init__(self, tank, **kw):
+        super().__init__(**kw)
+        self.world = mb.World(g=0.0)
+        self.fixed = mb.Fixed()
+        self.slider = mb.Prismatic(n=[0.0, 0.0, 1.0])
+        self.stage = mb.Body(m=200.0, r_CM=[0.0, 0.0, 0.0])
+        self.push = mb.WorldForce()
+        self.tank = tank
+        self.flag = BooleanConstant(k=False)
+        self.connect(self.fixed.frame_b, self.slider.frame_a)
+        self.connect(self.slider.frame_b, self.stage.frame_a, self.push.frame_b, self.tank.frame_a)
+        self.connect(self.force, self.push.force)
+        self.connect(self.flag.y, self.tank.suppressSloshing)
+        self.connect(self.mdot, self.tank.mdot)
+
+
+def test_frequency_under_thrust_acceleration_is_sqrt_a_over_l():
+    """The restoring field is a real (non-gravitational) axial acceleration a = F / m_total."""
+    tank = Tank.cylinder(0.7, 2.0, 1000.0, fill0=1.0, n_modes=1, theta_start=[[0.0, 0.01]])
+    model = vl.compile(ThrustedStage(tank))
+    F = 2.0e4
+    res = model.simulate(t_end=12.0, dt_out=0.002, inputs=dict(force=[0.0, 0.0, F], mdot=0.0))
+    a = res["tank.pendulum1.a_axial"]
+    m_tot = 200.0 + 1000.0 * np.pi * 0.49
+    assert np.max(np.abs(a / (F / m_tot) - 1)) < 1e-4           # measured 2.8e-5: second order in the angle
+    l_ = res["tank.pendulum1.l"][0]
+    omega = 2 * np.pi / period(res.t, res["tank.theta1[2]"])
+    assert abs(omega / np.sqrt(np.mean(a) / l_) - 1) < 5e-3      # measured: 6e-7
+    assert abs(res.final("slider.v") - F / m_tot * 12.0) < 1e-6 * F / m_tot * 12.0
+
+
 def test_static_tank_loads_the_structure_with_its_weight_at_its_centre():
     tank = Tank.cylinder(0.6, 2.0, 800.0, fill0=1.1, n_modes=2, r_tank=[0.3, -1.0, 0.2])
     model = vl.compile(FixedTankRig(tank))
@@ -59,8 +96,8 @@ def test_static_tank_loads_the_structure_with_its_weight_at_its_centre():
     f = np.array([res.final(f"tank.f_liq[{i}]") for i in (1, 2, 3)])
     t = np.array([res.final(f"tank.t_liq[{i}]") for i in (1, 2, 3)])
     c = np.array([res.final(f"tank.r_CM_liq[{i}]") for i in (1, 2, 3)])
-    assert np.allclose(c, [0.3, -1.0 + 0.55, 0.2], atol=1e-9)    # static CoM preserved (Eq. 2)
-    assert np.allclose(f, [0.0, -m * G, 0.0], rtol=0, atol=1e-6 * m * G)
+    assert np.allclose(c, [0.3, -1.0, 0.2 + 0.55], atol=1e-9)    # static CoM preserved (Eq. 2)
+    assert np.allclose(f, [0.0, 0.0, -m * G], rtol=0, atol=1e-6 * m * G)
     assert np.allclose(t, np.cross(c, f), atol=1e-6 * m * G)
 
 
@@ -230,7 +267,7 @@ def test_thrust_mode_splits_flow_by_mixture_ratio():
 
         def __init__(self, **kw):
             super().__init__(**kw)
-            self.world = mb.World()
+            self.world = mb.World(n=[0.0, 0.0, -1.0])
             self.fixed = mb.Fixed()
             self.tanks = TanksAssembly(tanks=[Tank.cylinder(0.5, 1.0, 1140.0, n_modes=1),
                                               Tank.cylinder(0.5, 1.0, 420.0, n_modes=1)],
@@ -256,7 +293,7 @@ class SlotVehicle(vl.Component):
 
     def __init__(self, **kw):
         super().__init__(**kw)
-        self.world = mb.World()
+        self.world = mb.World(n=[0.0, 0.0, -1.0])
         self.body = mb.Body(m=2.0, free=True, r_CM=[0.0, 0.0, 0.0])
         self.flag = BooleanConstant(k=False)
         self.connect(self.body.frame_a, self.tanks.frame_a)
@@ -285,8 +322,8 @@ def test_contracts_none_variant_and_slot():
     assert contract_problems(TanksAssembly(tanks=[Tank.cylinder(0.5, 1.0, 1000.0)]), TanksAssemblyContract) == []
     res = vl.compile(SlotVehicle()).simulate(t_end=1.0, dt_out=0.5)
     assert res.final("tanks.m_liq_total") == 0.0
-    assert abs(res.final("body.v_0[2]") + G) < 1e-9               # nothing loads the body
+    assert abs(res.final("body.v_0[3]") + G) < 1e-9               # nothing loads the body
     full = SlotVehicle(tanks=TanksAssembly(tanks=[Tank.cylinder(0.5, 1.0, 1000.0, n_modes=1)]))
     res = vl.compile(full).simulate(t_end=1.0, dt_out=0.5)
     assert abs(res.final("tanks.m_liq_total") - 1000.0 * np.pi * 0.25) < 1e-9
-    assert abs(res.final("body.v_0[2]") + G) < 1e-6               # free fall: the liquid is weightless
+    assert abs(res.final("body.v_0[3]") + G) < 1e-6               # free fall: the liquid is weightless

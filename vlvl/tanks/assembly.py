@@ -2,7 +2,6 @@
 from __future__ import annotations
 
 import casadi as ca
-import numpy as np
 
 from ..core import Component, Parameter, RealInput, RealOutput
 from ..core.errors import ModelDefinitionError, ParameterError
@@ -66,7 +65,7 @@ class MassFlowDistribution(Component):
         mr = self.mixtureRatio
         for k, kind in enumerate(kinds):
             if n_ox and n_fu:
-                share = (mr / (1 + mr) / n_ox) if kind == "oxidizer" else (1 / (1 + mr) / n_fu) if kind == "fuel" else 0.0
+                share = {"oxidizer": mr / (1 + mr) / n_ox, "fuel": 1 / (1 + mr) / n_fu}.get(kind, 0.0)
             else:
                 share = 1.0 / K
             self.eq(getattr(self, f"y{k + 1}"), share * total)
@@ -128,6 +127,8 @@ class TanksAssembly(TanksAssemblyContract):
         kinds = tuple(kinds)
         if len(kinds) != K or any(k not in PROPELLANTS for k in kinds):
             raise ParameterError(f"TanksAssembly: propellant must give one of {PROPELLANTS} per tank, got {kinds}")
+        if "mono" in kinds and len(set(kinds)) > 1:
+            raise ParameterError(f"TanksAssembly: 'mono' tanks cannot be mixed with oxidizer/fuel tanks, got {kinds}")
         self.tank = tanks
         self.flows = MassFlowDistribution(nTanks=K, massFlow=self.massFlow, propellant=kinds, Isp=self.Isp,
                                           mixtureRatio=self.mixtureRatio)

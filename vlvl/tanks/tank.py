@@ -24,10 +24,9 @@ from __future__ import annotations
 import casadi as ca
 import numpy as np
 
-from ..core import BooleanInput, Boolean, Component, Parameter, Port, RealInput, RealOutput, Start, Variable
+from ..core import Boolean, Component, Parameter, RealInput, RealOutput, Start, Variable
 from ..core.errors import ParameterError
 from ..multibody import CustomBody, FixedTranslation
-from ..multibody.frames import Frame_a
 from .interfaces import TankContract
 from .pendulum import Pendulum, lateral_axes
 from .slosh_parameters import check_static_properties, cylinder_tank_table, derive_rigid_part
@@ -86,6 +85,9 @@ def normalize_table(table: dict, n_modes: int, derive: bool, where: str = "Tank"
         raise ParameterError(f"{where}: nSloshModes = {n_modes} but the table has {K} modes (m, h, l, zeta)")
     if np.any(out["m"] < 0) or np.any(out["l"] <= 0) or np.any(out["zeta"] < 0):
         raise ParameterError(f"{where}: table needs m_i >= 0, l_i > 0 and zeta_i >= 0 at every row")
+    if np.any(out["m"][:n_modes] <= 0):
+        raise ParameterError(f"{where}: the mass of every simulated mode must be positive at every row "
+                             f"(a massless pendulum has no dynamics); reduce nSloshModes")
     if derive:
         out["m0"], out["h0"] = derive_rigid_part(x, out["h_liq"], out["m"], out["h"], out["l"])
     else:
@@ -145,7 +147,7 @@ class TankTables(Component):
     I0 = RealOutput(shape=(6,), unit="kg.m2", description="Rigid part inertia about its CoM, tank frame")
     table = Parameter(None, structural=True, description="Normalized tank table")
     nSloshModes = Parameter(1, structural=True, description="Number of slosh modes")  # noqa: N815
-    n = Parameter([0.0, 1.0, 0.0], structural=True, description="Tank axis in the tank frame")
+    n = Parameter([0.0, 0.0, 1.0], structural=True, description="Tank axis in the tank frame")
     m_liq_start = Parameter(None, structural=True, description="Initial liquid mass (kg)")
     m_liq = Variable(unit="kg", min=0.0, description="Liquid mass")
     h_liq = Variable(unit="m", description="Liquid centre of mass above the bottom")
@@ -269,7 +271,8 @@ class Tank(TankContract):
     m_liq_start : kg (structural)
         Initial liquid mass (default: the last table row, full).
     n_axis : 1 (structural)
-        Tank axis resolved in frame_a (default ``{0, 1, 0}``, up for the default World).
+        Tank axis resolved in frame_a (default ``{0, 0, 1}``, the vehicle's longitudinal axis z_S, so
+        that the angles are about x_S and y_S; with MSL's default World, gravity -y, pass ``{0, 1, 0}``).
     theta_start, w_start : rad, rad/s (structural, nSloshModes x 2)
         Initial pendulum angles and rates.
     r_tank : m
@@ -298,7 +301,7 @@ class Tank(TankContract):
     table = Parameter(None, structural=True, description="Slosh data over fill levels (dict of arrays)")
     derive_rigid_part = Parameter(False, structural=True, description="Derive m0, h0 from Eqs. 1-2")
     m_liq_start = Parameter(None, structural=True, description="Initial liquid mass (kg); default full")
-    n_axis = Parameter([0.0, 1.0, 0.0], structural=True, description="Tank axis resolved in frame_a")
+    n_axis = Parameter([0.0, 0.0, 1.0], structural=True, description="Tank axis resolved in frame_a")
     theta_start = Parameter(None, structural=True, description="Initial pendulum angles (nSloshModes x 2)")
     w_start = Parameter(None, structural=True, description="Initial pendulum rates (nSloshModes x 2)")
     theta_max = Parameter(0.35, unit="rad", min=0.0, description="Validity limit of the pendulum angles")

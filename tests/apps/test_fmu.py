@@ -567,3 +567,15 @@ def test_initial_equations_resolved_with_new_parameters(tmp_path, kind):
         assert r["f1.y"][0] == pytest.approx(res["f1.y"][0], abs=1e-12)     # steady state k_src * k
         assert r["f2.y"][0] == pytest.approx(res["f2.y"][0], abs=1e-12)     # y_start
         assert max(_max_rel(r, res, ["f1.y", "f2.y"]).values()) < 1e-4
+
+
+@pytest.mark.parametrize("kind", ["cs", "me"])
+def test_zeno_is_an_error(models, fmus, kind):
+    """Impacts accumulate at t = 4.064 s: like simulate (ZenoError), the FMU stops with an error."""
+    with pytest.raises(vl.VlvlError, match="Zeno"):
+        models["bouncing-mass"].simulate(6.0, 0.01)
+    log = []
+    with pytest.raises(Exception):
+        simulate_fmu(fmus["bouncing-mass", kind], stop_time=6.0, output_interval=0.01, relative_tolerance=TOL,
+                     debug_logging=True, logger=lambda *a: log.append(a[-1].decode()))
+    assert any("Zeno" in m for m in log)

@@ -52,6 +52,8 @@ typedef struct {
     int jac_kept;           /* CS: c->J holds a Jacobian from an earlier point (kept across doStep) */
     double M_h;             /* CS: step size of the factorized iteration matrix (0: none) */
     int p_changed;          /* a tunable parameter was set after initialization */
+    double ev_hist[14];     /* times of the last state events that fired a when clause (Zeno detection) */
+    int ev_n, last_fired;
     int x_set[MAX1(NX)];    /* start value of state k set by the importer (then held, like simulate(start=...)) */
     int u_changed;          /* an input was changed after initialization (CS: event iteration at doStep) */
     double next_event_time;
@@ -312,6 +314,7 @@ static fmi2Status event_iteration_(Inst *c, const double *forced, int init, int 
     double *wnew = c->vec;
     int it, i;
     if (xchanged) *xchanged = 0;
+    if (depth == 0) c->last_fired = 0;
     c->dirty = 1;
     if (compute(c) == fmi2Error) return fmi2Error;
     rel_update(r, c->g, !init);
@@ -337,6 +340,7 @@ static fmi2Status event_iteration_(Inst *c, const double *forced, int init, int 
         memcpy(dd + NDV, r, sizeof(double) * NR);
         rel_update(dd + NDV, g, 1);
         if (fired) {
+            c->last_fired = 1;
             for (i = 0; i < NC; i++)
                 if (fire[i] != 0.0) logmsg(c, fmi2OK, "logEvents", "t = %.17g: when clause %d fires", c->t, i + 1);
         }
@@ -367,6 +371,31 @@ static fmi2Status event_iteration_(Inst *c, const double *forced, int init, int 
 
 static fmi2Status event_iteration(Inst *c, const double *forced, int init, int *xchanged) {
     return event_iteration_(c, forced, init, xchanged, 0);
+}
+
+/* chattering: state events whose intervals shrink geometrically (the simulator's ZenoError) */
+static fmi2Status zeno_check(Inst *c) {
+    int i, geometric = 1, tiny = 1;
+    double dts[13], span = c->stop_defined ? fmax(c->t_stop - c->t_start, 1e-300) : 1.0, r = 1.0;
+    if (!c->last_fired) return fmi2OK;
+    if (c->ev_n == 14) memmove(c->ev_hist, c->ev_hist + 1, sizeof(double) * 13);
+    else c->ev_n++;
+    c->ev_hist[c->ev_n - 1] = c->t;
+    if (c->ev_n < 14) return fmi2OK;
+    for (i = 0; i < 13; i++) {
+        dts[i] = c->ev_hist[i + 1] - c->ev_hist[i];
+        if (!(dts[i] < 1e-12 * fmax(1.0, fabs(c->t)))) tiny = 0;
+    }
+    for (i = 1; i < 13; i++) {
+        if (!(dts[i - 1] > 0 && dts[i] / dts[i - 1] < 0.98)) geometric = 0;
+        else r = dts[i] / dts[i - 1];
+    }
+    if ((geometric && dts[12] < 1e-4 * span) || tiny) {
+        double t_acc = geometric && r < 1.0 ? c->t + dts[12] * r / (1.0 - r) : c->t;
+        return ERR(c, "t = %.17g: chattering (Zeno) behaviour, state events accumulate towards t = %.6g",
+                   c->t, t_acc);
+    }
+    return fmi2OK;
 }
 
 /* next switching instant of a relation on time alone in (t, t_stop] (scan and bisection) */
@@ -406,6 +435,7 @@ static void next_time_event(Inst *c) {
 /* ------------------------------------------------------------------ initialization */
 static void set_defaults(Inst *c) {
     int i;
+    c->ev_n = 0;
     for (i = 0; i < NX; i++) c->x_set[i] = 0;
     memcpy(c->x, vlvl_x0, sizeof(double) * MAX1(NX));
     memcpy(c->z, vlvl_z0, sizeof(double) * MAX1(NZ));
@@ -945,6 +975,8 @@ static fmi2Status do_step(Inst *c, double t_end) {
                     logmsg(c, fmi2OK, "logEvents", "state event at t = %.17g", c->t);
                     s = event_iteration(c, fb, 0, &xch);
                     if (s != fmi2OK) return s;
+                    s = zeno_check(c);
+                    if (s != fmi2OK) return s;
                 }
                 have_J = have_M = have_f0 = 0;
                 careful = 1;
@@ -1427,6 +1459,12 @@ fmi2Status fmi2NewDiscreteStates(fmi2Component comp, fmi2EventInfo *info) {
     c->p_changed = 0;
     s = event_iteration(c, forced, 0, &xch);
     if (s != fmi2OK) return s;
+    for (i = 0; i < NR; i++)
+        if (forced[i] >= 0 && !vlvl_time_only[i]) break;
+    if (i < NR) {   /* a state event */
+        s = zeno_check(c);
+        if (s != fmi2OK) return s;
+    }
     next_time_event(c);
     info->newDiscreteStatesNeeded = fmi2False;
     info->terminateSimulation = fmi2False;

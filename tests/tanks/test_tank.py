@@ -37,15 +37,18 @@ def period(t, y):
 # ------------------------------------------------------------------------- analytic cylinder
 @pytest.mark.parametrize("fill", [0.37, 1.3, 2.61])
 def test_cylinder_frequency_and_slosh_mass_through_the_tank(fill):
+    """Three modes of the analytic cylinder table, measured in the simulated tank (axial a = 5 m/s2)."""
     R, H, rho, a = 1.0, 3.0, 1000.0, 5.0
-    tank = Tank.cylinder(R, H, rho, fill0=fill, n_modes=1, theta_start=[[0.01, 0.0]], g=a)
+    tank = Tank.cylinder(R, H, rho, fill0=fill, n_modes=3, theta_start=[[0.01, 0.0], [0.0, 0.01], [0.01, 0.0]],
+                         g=a)
     model = vl.compile(FixedTankRig(tank, g=a))
-    ref = cylinder_slosh(R, fill, rho, g=a).modes[0]
-    res = model.simulate(t_end=8 * 2 * np.pi / ref.omega, dt_out=0.002, inputs=dict(mdot=0.0, suppress=False))
-    omega = 2 * np.pi / period(res.t, res["tank.theta1[1]"])
-    assert abs(omega / ref.omega - 1) < 0.01                      # measured: < 3e-4 (table interpolation)
-    assert abs(res["tank.pendulum1.m"][0] / ref.m - 1) < 0.01       # measured: < 1e-3
-    assert abs(res["tank.pendulum1.l"][0] / ref.l - 1) < 0.01
+    ref = cylinder_slosh(R, fill, rho, g=a, n_modes=3).modes
+    res = model.simulate(t_end=8 * 2 * np.pi / ref[0].omega, dt_out=0.002, inputs=dict(mdot=0.0, suppress=False))
+    for i, axis in ((1, 1), (2, 2), (3, 1)):
+        omega = 2 * np.pi / period(res.t, res[f"tank.theta{i}[{axis}]"])
+        assert abs(omega / ref[i - 1].omega - 1) < 0.01               # measured: < 3e-4 (table interpolation)
+        assert abs(res[f"tank.pendulum{i}.m"][0] / ref[i - 1].m - 1) < 0.01   # measured: < 1e-3
+        assert abs(res[f"tank.pendulum{i}.l"][0] / ref[i - 1].l - 1) < 0.01
     m_liq = rho * np.pi * R ** 2 * fill
     assert abs(res["tank.m_liq"][0] / m_liq - 1) < 1e-12
     assert abs(res["tank.fill"][0] - fill) < 1e-12
@@ -56,6 +59,7 @@ class ThrustedStage(vl.Component):
 
     force = vl.RealInput(shape=(3,), unit="N")
     mdot = vl.RealInput(unit="kg/s")
+    suppress = vl.BooleanInput()
 
     def __init__(self, tank, **kw):
         super().__init__(**kw)
@@ -65,11 +69,10 @@ class ThrustedStage(vl.Component):
         self.stage = mb.Body(m=200.0, r_CM=[0.0, 0.0, 0.0])
         self.push = mb.WorldForce()
         self.tank = tank
-        self.flag = BooleanConstant(k=False)
         self.connect(self.fixed.frame_b, self.slider.frame_a)
         self.connect(self.slider.frame_b, self.stage.frame_a, self.push.frame_b, self.tank.frame_a)
         self.connect(self.force, self.push.force)
-        self.connect(self.flag.y, self.tank.suppressSloshing)
+        self.connect(self.suppress, self.tank.suppressSloshing)
         self.connect(self.mdot, self.tank.mdot)
 
 
@@ -78,7 +81,7 @@ def test_frequency_under_thrust_acceleration_is_sqrt_a_over_l():
     tank = Tank.cylinder(0.7, 2.0, 1000.0, fill0=1.0, n_modes=1, theta_start=[[0.0, 0.01]])
     model = vl.compile(ThrustedStage(tank))
     F = 2.0e4
-    res = model.simulate(t_end=12.0, dt_out=0.002, inputs=dict(force=[0.0, 0.0, F], mdot=0.0))
+    res = model.simulate(t_end=12.0, dt_out=0.002, inputs=dict(force=[0.0, 0.0, F], mdot=0.0, suppress=False))
     a = res["tank.pendulum1.a_axial"]
     m_tot = 200.0 + 1000.0 * np.pi * 0.49
     assert np.max(np.abs(a / (F / m_tot) - 1)) < 1e-4           # measured 2.8e-5: second order in the angle
@@ -86,6 +89,31 @@ def test_frequency_under_thrust_acceleration_is_sqrt_a_over_l():
     omega = 2 * np.pi / period(res.t, res["tank.theta1[2]"])
     assert abs(omega / np.sqrt(np.mean(a) / l_) - 1) < 5e-3      # measured: 6e-7
     assert abs(res.final("slider.v") - F / m_tot * 12.0) < 1e-6 * F / m_tot * 12.0
+
+
+def test_coast_with_suppressed_sloshing_and_relight():
+    """Paper §8.1: thrust, then a coast (no axial acceleration) with suppressSloshing = true, then thrust
+    again with the flag cleared: the pendulum returns to neutral within tSuppress and stays there."""
+    tank = Tank.cylinder(0.7, 2.0, 1000.0, fill0=1.0, n_modes=2, theta_start=[[0.08, 0.0], [0.0, 0.03]],
+                         tSuppress=1.0)
+    model = vl.compile(ThrustedStage(tank))
+    F = 2.0e4
+    t_cut, t_relight = 3.0, 8.0
+    res = model.simulate(t_end=12.0, dt_out=0.005, inputs={
+        "force[1]": 0.0, "force[2]": 0.0, "force[3]": ([0.0, t_cut, t_cut, t_relight, t_relight, 12.0],
+                                                       [F, F, 0.0, 0.0, F, F]),
+        "mdot": 0.0, "suppress": lambda t: t_cut <= t < t_relight})
+    t = res.t
+    amp = np.max([np.hypot(res[f"tank.theta{i}[1]"], res[f"tank.theta{i}[2]"]) for i in (1, 2)], axis=0)
+    assert amp[t < t_cut].max() > 0.07
+    coast = (t > t_cut + 0.05) & (t < t_relight - 0.05)
+    # no thrust: only the swinging pendula's reaction accelerates the stage axially, and that dies out
+    a_thrust = F / (200.0 + 1000.0 * np.pi * 0.49)
+    assert np.max(np.abs(res["tank.pendulum1.a_axial"][coast])) < 2e-3 * a_thrust
+    assert np.max(np.abs(res["tank.pendulum1.a_axial"][(t > t_cut + 2.0) & (t < t_relight)])) < 1e-9
+    assert amp[(t >= t_cut + 1.0) & (t < t_relight)].max() < 2e-3 * 0.08
+    assert amp[t >= t_relight].max() < 2e-3 * 0.08
+    assert np.all(res["tank.theta1_norm[1]"] == res["tank.theta1[1]"] / 0.35)
 
 
 def test_static_tank_loads_the_structure_with_its_weight_at_its_centre():

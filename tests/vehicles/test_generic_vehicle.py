@@ -116,10 +116,22 @@ def test_callisto_compiles_and_simulates_one_second():
     m0 = model.parameters()["dryBody.m"]
     res = model.simulate(t_end=1.0, dt_out=0.01, inputs=_inputs(thrust=(0.0, 0.0, 40.0e3)))
     assert res.t[-1] == pytest.approx(1.0)
-    m = res["bus.mass.m"][-1]
-    assert m >= m0
-    assert np.isfinite(res["bus.kinematics.r_0[3]"][-1])
+    # lift-off mass: dry + LOX + LH2, full tanks; drained at |Thrust| / (Isp g0)
+    from vlvl.vehicles.callisto import CALLISTO_ISP, CALLISTO_TANKS
+    m = res["bus.mass.m"]
+    liq = {k: d["m_liq"] for k, d in CALLISTO_TANKS.items()}
+    assert m[0] == pytest.approx(m0 + liq["LOX"] + liq["LH2"], rel=1e-12)
+    assert m[0] == pytest.approx(4000.0)
+    mdot = 40.0e3 / (CALLISTO_ISP * G)
+    assert np.max(np.abs(m - (m[0] - mdot * res.t))) < 1e-6
+    # centre of mass at lift-off: each liquid at half its fill height above its tank bottom
+    z = m0 * model.parameters()["dryBody.r_CM[3]"]
+    for d in CALLISTO_TANKS.values():
+        fill = d["m_liq"] / (d["density"] * np.pi * d["radius"] ** 2)
+        z += d["m_liq"] * (d["r_tank"][2] + fill / 2)
+    assert res["bus.mass.r_CM[3]"][0] == pytest.approx(z / m[0], rel=1e-9)
     assert res["bus.kinematics.r_0[3]"][-1] > 0.0   # T/W > 1
+    assert "tanksAssembly.bus.theta1_norm[2,1]" in res
 def test_registry_names_and_cli_info(capsys):
     from vlvl.apps.cli import main
     from vlvl.apps.scenarios import Registry
@@ -145,10 +157,20 @@ def test_callisto_slosh_scenario_phases():
     assert np.all(a3[(t < 29.9) | (t > 40.6)] > 9.0)
     # the attitude loop tracks the tilt programme (theta about y_S, phi about x_S)
     E = res["vehicle.bus.kinematics.euler"]
-    for tk, theta_ref, phi_ref in ((14.9, 4.0, 3.0), (29.9, -2.0, 0.0), (50.0, -8.0, 0.0)):
+    for tk, theta_ref, phi_ref in ((14.9, 4.0, 3.0), (29.9, -2.0, 0.0), (43.9, -8.0, 0.0), (50.0, -4.0, 0.0)):
         k = min(np.searchsorted(t, tk), len(t) - 1)
         assert abs(E[k, 1] - theta_ref * DEG_) < 0.2 * DEG_, (tk, E[k] / DEG_)
         assert abs(E[k, 2] - phi_ref * DEG_) < 0.2 * DEG_, (tk, E[k] / DEG_)
+    # slosh (paper Fig. 27): LH2 (tank[2]) oscillates in ascent, is brought to neutral and held while
+    # suppressed, and is released after re-ignition
+    th = res["vehicle.tanksAssembly.bus.theta1_norm"]          # (time, tank, axis about x_S / y_S)
+    ascent, held = (t > 5.0) & (t < 30.0), (t > 33.0) & (t < 40.0)
+    assert np.max(np.abs(th[ascent, 1, :])) > 0.1
+    assert np.max(np.abs(th[held])) < 0.01
+    assert np.max(np.abs(th[t > 44.0, 1, :])) > 10 * np.max(np.abs(th[held, 1, :]))
+    m = res["vehicle.bus.mass.m"]
+    assert m[0] == pytest.approx(4000.0)
+    assert np.all(np.diff(m[held]) == pytest.approx(0.0, abs=1e-6))
 
 
 DEG_ = np.pi / 180.0

@@ -26,11 +26,14 @@ propellant at lift-off             LOX 1185 kg,           assumed (1400 kg, mixt
 tank inner radius                  0.52 m (both)          assumed (1.1 m minus wall/insulation)
 LH2 tank bottom, length            z = 2.6 m, 3.8 m       assumed (aft bay 0-2.5 m)
 LOX tank bottom, length            z = 6.6 m, 1.4 m       assumed (above LH2, below the VEB)
+specific impulse, mixture ratio    420 s, 5.5             assumed (propellant drain by the thrust)
 slosh modes                        one per tank           paper §8.1
 =================================  =====================  ==========================================
 
-The tanks are filled in by the tanks library when its ``TanksAssembly`` is available (see
-``CALLISTO_TANKS``); until then the slot holds ``NoTanks`` and the vehicle is its dry structure.
+Tanks (default ``tanksAssembly``, :func:`callisto_tanks`): ``tank[1]`` LOX, ``tank[2]`` LH2, tank axis
+``z_S``; their pendulum angles ``theta1`` are about ``x_S`` and ``y_S``; the bus signals are
+``tanksAssembly.bus.theta1_norm[k,1..2]`` etc. (``Callisto(tanksAssembly=NoTanks())`` gives the dry
+vehicle).
 
 Flags (structural, paper Fig. 11): ``enableLegs`` / ``enable_legs`` and ``enableTvc`` /
 ``enable_tvc`` choose the legs and TVC variants. The legs and TVC libraries are later issues, so
@@ -38,6 +41,8 @@ both flags currently select the ``NoLegs`` / ``NoTvc`` variants; they keep their
 ``legsAssembly=`` or ``tvc=`` argument fills the slot explicitly).
 """
 from __future__ import annotations
+
+import math
 
 from ..core import Parameter
 from ..core.errors import ModelDefinitionError
@@ -49,6 +54,9 @@ CALLISTO_TANKS = {
     "LH2": dict(r_tank=[0.0, 0.0, 2.6], radius=0.52, length=3.8, density=70.85, m_liq=215.0),
     "LOX": dict(r_tank=[0.0, 0.0, 6.6], radius=0.52, length=1.4, density=1141.0, m_liq=1185.0),
 }
+#: Assumed specific impulse (s) and oxidizer-to-fuel mixture ratio of the engine.
+CALLISTO_ISP = 420.0
+CALLISTO_MIXTURE_RATIO = 5.5
 #: Assumed dry structure.
 CALLISTO_DRY_BODY = dict(m=2600.0, r_CM=[0.0, 0.0, 4.0], I_11=30000.0, I_22=30000.0, I_33=500.0)
 #: Public figures.
@@ -59,10 +67,21 @@ CALLISTO_MAX_THRUST = 40.0e3    # N
 
 
 def callisto_tanks():
-    """The default tanks variant of Callisto: LOX and LH2 with one slosh mode each when the tanks
-    library provides ``TanksAssembly``; ``NoTanks`` otherwise."""
-    from ..tanks.interfaces import NoTanks
-    return NoTanks()
+    """The default tanks variant of Callisto: ``TanksAssembly`` of ``tank[1]`` = LOX and ``tank[2]`` =
+    LH2, upright flat-bottomed cylinders (``Tank.cylinder``, analytic slosh tables) with one slosh mode
+    each, full at lift-off, drained by the thrust (``massFlow="thrust"``: ``|Thrust| / (Isp g0)``
+    split by the mixture ratio); every value from :data:`CALLISTO_TANKS`, :data:`CALLISTO_ISP`,
+    :data:`CALLISTO_MIXTURE_RATIO` (assumed)."""
+    from ..tanks import Tank, TanksAssembly
+    tanks = []
+    for name in ("LOX", "LH2"):
+        d = CALLISTO_TANKS[name]
+        R = d["radius"]
+        fill0 = d["m_liq"] / (d["density"] * math.pi * R ** 2)
+        tanks.append(Tank.cylinder(R, d["length"], d["density"], fill0=fill0, n_modes=1, r_tank=list(d["r_tank"]),
+                                   n_axis=[0.0, 0.0, 1.0]))
+    return TanksAssembly(tanks=tanks, massFlow="thrust", propellant=("oxidizer", "fuel"), Isp=CALLISTO_ISP,
+                         mixtureRatio=CALLISTO_MIXTURE_RATIO)
 
 
 class Callisto(GenericVehicle):

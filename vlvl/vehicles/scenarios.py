@@ -14,14 +14,15 @@ phase                      time [s]      what happens
 =========================  ============  =================================================
 ascent                     0 - 30        full thrust 40 kN, full tanks, at rest 1500 m above
                                          the ground (``START_ALTITUDE``); tilt programme
-                                         (references reached in 1 s ramps): about ``y_S``
+                                         (references reached in 0.2 s ramps): about ``y_S``
                                          0 -> 4 deg at 5 s, -> -2 deg at 15 s; about ``x_S``
                                          0 -> 3 deg at 8 s, -> 0 at 18 s
 engine cut-off             30 - 30.5     thrust ramps down to zero
 coast / boostback          30.5 - 40     zero thrust: zero longitudinal (non-gravitational)
                                          acceleration; ``suppressSloshing = true``; RCS turns
                                          the vehicle to -8 deg about ``y_S`` (boostback attitude)
-re-ignition                40 - 50       thrust ramps up to 40 kN in 0.5 s; suppression released
+re-ignition                40 - 50       thrust ramps up to 40 kN in 0.5 s; suppression released;
+                                         tilt about ``y_S`` -8 -> -4 deg at 44 s
 =========================  ============  =================================================
 
 Plots: normalized pendulum angles of the LH2 and LOX tanks about ``x_S`` and ``y_S`` (the suppression
@@ -87,17 +88,18 @@ class AttitudeController(Component):
     t_cutoff = Parameter(30.0, unit="s", description="Engine cut-off (start of the ramp down)")
     t_reignition = Parameter(40.0, unit="s", description="Re-ignition (start of the ramp up)")
     t_ramp = Parameter(0.5, unit="s", min=1e-3, description="Thrust ramp duration")
-    t_tilt = Parameter(1.0, unit="s", min=1e-3, description="Duration of the tilt reference ramps")
+    t_tilt = Parameter(0.2, unit="s", min=1e-3, description="Duration of the tilt reference ramps")
     theta_ascent = Parameter(4.0 * DEG, unit="rad", description="Tilt about y_S from 5 s")
     theta_dogleg = Parameter(-2.0 * DEG, unit="rad", description="Tilt about y_S from 15 s")
     phi_ascent = Parameter(3.0 * DEG, unit="rad", description="Tilt about x_S between 8 s and 18 s")
     theta_boostback = Parameter(-8.0 * DEG, unit="rad", description="Tilt about y_S for boostback")
+    theta_final = Parameter(-4.0 * DEG, unit="rad", description="Tilt about y_S from 4 s after re-ignition")
     I_lat = Parameter(35000.0, unit="kg.m2", description="Lateral inertia used by the controller")
     I_roll = Parameter(500.0, unit="kg.m2", description="Roll inertia used by the controller")
     d_gimbal = Parameter(3.0, unit="m", description="Distance gimbal point - centre of mass")
     T_ref = Parameter(40.0e3, unit="N", description="Thrust used to scale the gimbal command")
-    kp = Parameter(1.0, unit="1/s2", description="Proportional gain (omega_n^2)")
-    kd = Parameter(1.6, unit="1/s", description="Derivative gain (2 zeta omega_n)")
+    kp = Parameter(4.0, unit="1/s2", description="Proportional gain (omega_n^2: omega_n = 2 rad/s)")
+    kd = Parameter(3.2, unit="1/s", description="Derivative gain (2 zeta omega_n: zeta = 0.8)")
     delta_max = Parameter(5.0 * DEG, unit="rad", description="Gimbal angle limit")
     tau_max = Parameter(600.0, unit="N.m", description="RCS torque limit per axis")
 
@@ -111,7 +113,8 @@ class AttitudeController(Component):
         theta_r = ca.if_else(
             t < tc, _ramp(t, 5.0, 5.0 + tt, 0.0, self.theta_ascent)
             + _ramp(t, 15.0, 15.0 + tt, 0.0, self.theta_dogleg - self.theta_ascent),
-            _ramp(t, tc + dt, tc + dt + 3.0, self.theta_dogleg, self.theta_boostback))
+            _ramp(t, tc + dt, tc + dt + 3.0, self.theta_dogleg, self.theta_boostback)
+            + _ramp(t, tr + 4.0, tr + 4.0 + tt, 0.0, self.theta_final - self.theta_boostback))
         phi_r = ca.if_else(t < tc, _ramp(t, 8.0, 8.0 + tt, 0.0, self.phi_ascent)
                            - _ramp(t, 18.0, 18.0 + tt, 0.0, self.phi_ascent), 0.0)
         psi, theta, phi = self.euler[0], self.euler[1], self.euler[2]

@@ -579,3 +579,21 @@ def test_zeno_is_an_error(models, fmus, kind):
         simulate_fmu(fmus["bouncing-mass", kind], stop_time=6.0, output_interval=0.01, relative_tolerance=TOL,
                      debug_logging=True, logger=lambda *a: log.append(a[-1].decode()))
     assert any("Zeno" in m for m in log)
+
+
+@pytest.mark.skipif(shutil.which("x86_64-w64-mingw32-gcc") is None or shutil.which("x86_64-w64-mingw32-objdump") is None,
+                    reason="needs the mingw-w64 cross compiler")
+def test_win64_binary_is_cross_compiled(fmus, tmp_path):
+    import subprocess
+    path = fmus["oscillator", "cs"]
+    md = read_model_description(path)
+    d = extract(path, unzipdir=tmp_path / "x")
+    dll = tmp_path / "x" / "binaries" / "win64" / f"{md.coSimulation.modelIdentifier}.dll"
+    assert dll.is_file()
+    dump = subprocess.run(["x86_64-w64-mingw32-objdump", "-p", str(dll)], capture_output=True, text=True).stdout
+    for fn in ("fmi2Instantiate", "fmi2DoStep", "fmi2GetDerivatives", "fmi2NewDiscreteStates"):
+        assert fn in dump
+    assert "vlvl_deriv" not in dump                       # model functions stay internal
+    imports = set(re.findall(r"DLL Name: (\S+)", dump))
+    assert imports <= {"KERNEL32.dll", "msvcrt.dll"}
+    del d

@@ -23,8 +23,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .build import (FmuExportError, cleanup, compile_binary, copy_static, generate_casadi, model_data_header,
-                    platform_dir, tmpdir, write_fmu)
+from .build import (CROSS, FmuExportError, cleanup, compile_binary, compile_cross, copy_static, generate_casadi,
+                    model_data_header, platform_dir, tmpdir, write_fmu)
 from .description import KIND_CODE, build_variables, model_description, new_guid
 from .functions import build_functions
 
@@ -56,7 +56,8 @@ def _warn_limitations(model, dummies):
 
 def export_fmu(model, path, fmi_version: str = "2.0", kind: str = "cs", *, model_identifier: str | None = None,
                start_time: float = 0.0, stop_time: float = 1.0, tolerance: float = 1e-6,
-               step_size: float | None = None, cs_method: str = "auto", keep_sources: str | None = None) -> str:
+               step_size: float | None = None, cs_method: str = "auto", cross_platforms=("win64",),
+               keep_sources: str | None = None) -> str:
     """Export ``model`` (a compiled :class:`vlvl.Model`) as an FMI 2.0 FMU at ``path``.
 
     Parameters
@@ -74,6 +75,9 @@ def export_fmu(model, path, fmi_version: str = "2.0", kind: str = "cs", *, model
         Co-Simulation integrator: 3-stage Radau IIA (order 5; one real and one complex n x n
         Newton system) or TR-BDF2 (order 2; one real n x n system). "auto" is Radau IIA, which was
         faster and more accurate in every measurement (benchmarks/bench_fmu.py).
+    cross_platforms : tuple of str
+        Further platforms to build binaries for when a cross compiler is installed
+        (``win64``: ``x86_64-w64-mingw32-gcc``); silently skipped otherwise. ``()`` to disable.
     keep_sources : str, optional
         Directory to copy the generated sources to (for inspection).
 
@@ -148,6 +152,14 @@ def export_fmu(model, path, fmi_version: str = "2.0", kind: str = "cs", *, model
         lib = work / "bin" / (ident + (".dll" if platform_dir().startswith("win") else
                                        ".dylib" if platform_dir().startswith("darwin") else ".so"))
         compile_binary(src, lib)
+        extra = {}
+        for plat in cross_platforms or ():
+            if plat not in CROSS:
+                raise FmuExportError(f"no cross compiler known for platform {plat!r} (known: {', '.join(CROSS)})")
+            if plat != platform_dir():
+                b = compile_cross(src, work, ident, plat)
+                if b is not None:
+                    extra[plat] = b
         md = model_description(model, fns, vars_, state_pos, deriv_pos, guid=guid, model_identifier=ident,
                                kind=kind, n_ind=len(L.r), directional=True,
                                experiment=(start_time, stop_time, tolerance, step_size),
@@ -159,7 +171,7 @@ def export_fmu(model, path, fmi_version: str = "2.0", kind: str = "cs", *, model
                   f"-o {ident}.so -lm   (MSVC: cl /LD /O2 /Isources sources\\vlvl_fmu.c sources\\vlvl_model.c "
                   f"/Fe:{ident}.dll)\n")
         write_fmu(path, md, src, lib, ident, {"documentation/index.txt": readme,
-                                              "resources/vlvl.txt": f"model {model.name}\n"})
+                                              "resources/vlvl.txt": f"model {model.name}\n"}, extra)
         if keep_sources:
             import shutil
             shutil.copytree(src, keep_sources, dirs_exist_ok=True)

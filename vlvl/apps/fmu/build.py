@@ -88,8 +88,31 @@ def compile_binary(src: Path, out: Path, cc=None):
     return proc.stderr
 
 
+#: cross compilers tried for extra platforms (binary name suffix, command)
+CROSS = {"win64": (".dll", "x86_64-w64-mingw32-gcc")}
+
+
+def compile_cross(src: Path, work: Path, ident: str, platform_name: str):
+    """Build the binary for another platform with a cross compiler if one is installed; None if not."""
+    suffix, cc = CROSS[platform_name]
+    exe = shutil.which(cc)
+    if exe is None:
+        return None
+    out = work / platform_name / (ident + suffix)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    args = [exe, "-shared", "-O2", "-s", "-std=c99", "-static-libgcc", "-DCASADI_SYMBOL_EXPORT=", f"-I{src}",
+            *[str(src / f) for f in COMPILED_SOURCES], "-o", str(out), "-lm"]
+    proc = subprocess.run(args, capture_output=True, text=True, timeout=900)
+    if proc.returncode != 0:
+        import warnings
+        warnings.warn(f"cross-compiling the {platform_name} binary failed; the FMU has no {platform_name} binary:\n"
+                      + proc.stderr[-2000:], RuntimeWarning, stacklevel=3)
+        return None
+    return out
+
+
 def write_fmu(path: Path, md_text: str, src_dir: Path, binary: Path | None, model_identifier: str,
-              extra_docs: dict):
+              extra_docs: dict, extra_binaries: dict | None = None):
     path.parent.mkdir(parents=True, exist_ok=True)
     with zipfile.ZipFile(path, "w", zipfile.ZIP_DEFLATED) as zf:
         zf.writestr("modelDescription.xml", md_text)
@@ -97,6 +120,8 @@ def write_fmu(path: Path, md_text: str, src_dir: Path, binary: Path | None, mode
             zf.write(f, f"sources/{f.name}")
         if binary is not None:
             zf.write(binary, f"binaries/{platform_dir()}/{binary.name}")
+        for plat, b in (extra_binaries or {}).items():
+            zf.write(b, f"binaries/{plat}/{b.name}")
         for name, text in extra_docs.items():
             zf.writestr(name, text)
 

@@ -597,3 +597,32 @@ def test_win64_binary_is_cross_compiled(fmus, tmp_path):
     imports = set(re.findall(r"DLL Name: (\S+)", dump))
     assert imports <= {"KERNEL32.dll", "msvcrt.dll"}
     del d
+
+
+class Parabola(vl.Component):
+    """x(t) = x0 + v0 t - t^2 is positive only on (0.45, 0.65): two crossings in one communication step."""
+
+    x = vl.Variable(-0.2925, fixed=True)
+    v = vl.Variable(1.1, fixed=True)
+    n_up = vl.Integer(0)
+    n_down = vl.Integer(0)
+    t_up = vl.Variable(-1.0, discrete=True)
+    t_down = vl.Variable(-1.0, discrete=True)
+
+    def equations(self):
+        self.eq(self.der(self.x), self.v)
+        self.eq(self.der(self.v), -2.0)
+        self.when(self.x > 0, self.assign(self.n_up, self.pre(self.n_up) + 1), self.assign(self.t_up, self.time))
+        self.when(self.x < 0, self.assign(self.n_down, self.pre(self.n_down) + 1),
+                  self.assign(self.t_down, self.time))
+
+
+@pytest.mark.parametrize("method", ["radau5", "trbdf2"])
+def test_two_crossings_in_one_communication_step(tmp_path, method):
+    m = vl.compile(Parabola())
+    path = export_fmu(m, tmp_path / f"parabola_{method}.fmu", kind="cs", cs_method=method, cross_platforms=())
+    r = simulate_fmu(path, stop_time=1.2, output_interval=0.4, output=["n_up", "n_down", "t_up", "t_down"],
+                     relative_tolerance=TOL)
+    assert r["n_up"][-1] == 1 and r["n_down"][-1] == 1
+    assert r["t_up"][-1] == pytest.approx(0.45, abs=1e-9)
+    assert r["t_down"][-1] == pytest.approx(0.65, abs=1e-9)

@@ -935,13 +935,30 @@ static fmi2Status do_step(Inst *c, double t_end) {
         careful = 0;
         /* event detection at the end of the step */
         if (NR > 0) {
+            double hb = h, xs[MAX1(NX)];
+            int nch;
             if (indicators_at(c, c->t + h, x1, g1)) return ERR(c, "t = %.17g: indicator evaluation failed", c->t);
-            if (changed_relations(c, g1, forced)) {
-                double a = 0.0, b = h, ga[MAX1(NR)], gb[MAX1(NR)], xb[MAX1(NX)], fb[MAX1(NR)];
+            nch = changed_relations(c, g1, forced);
+            memcpy(xs, x1, sizeof xs);
+#if VLVL_RADAU
+            if (!nch) {   /* a pair of crossings inside the step: check the collocation points too */
+                int st, k2;
+                for (st = 0; st < 2 && !nch; st++) {
+                    for (k2 = 0; k2 < NX; k2++) xs[k2] = c->x[k2] + c->vec3[st * NX + k2];
+                    if (indicators_at(c, c->t + RAD_C[st] * h, xs, g1))
+                        return ERR(c, "t = %.17g: indicator evaluation failed", c->t);
+                    nch = changed_relations(c, g1, forced);
+                    if (nch) hb = RAD_C[st] * h;
+                }
+                if (!nch) solve_z(c, x1, c->z, c->t + h);   /* z back at the step end */
+            }
+#endif
+            if (nch) {
+                double a = 0.0, b = hb, ga[MAX1(NR)], gb[MAX1(NR)], xb[MAX1(NX)], fb[MAX1(NR)];
                 int k, i;
                 if (indicators_at(c, c->t, c->x, ga)) return ERR(c, "indicator evaluation failed");
                 memcpy(gb, g1, sizeof gb);
-                memcpy(xb, x1, sizeof xb);
+                memcpy(xb, xs, sizeof xb);
                 memcpy(fb, forced, sizeof fb);
                 if (jac_total(c, c->x, c->t, J)) return ERR(c, "Jacobian evaluation failed");
                 for (k = 0; k < 200 && b - a > 1e-13 * fmax(1.0, fabs(c->t + b)); k++) {

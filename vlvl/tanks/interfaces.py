@@ -53,8 +53,9 @@ Per-tank bus signals (only when ``nTanks >= 1``), row ``k`` is ``tank[k+1]``:
 ``fill``               m (nTanks)          fill height above the tank bottom
 ``fillFraction``       1 (nTanks)          ``m_liq`` over the largest tabulated liquid mass
 ``theta1..theta3``     rad (nTanks, 2)     pendulum angles of mode i about the tank's two lateral
-                                           axes (universal joint angles ``phi_a``, ``phi_b``);
-                                           zero for a mode a tank does not have
+                                           axes (universal joint angles ``phi_a``, ``phi_b``; for
+                                           the default tank axis ``n_axis = z``: about x and y of
+                                           ``frame_a``); zero for a mode a tank does not have
 ``theta1_norm..3``     1 (nTanks, 2)       the same angles divided by the validity limit
                                            ``theta_max`` of the tank
 =====================  ==================  =================================================

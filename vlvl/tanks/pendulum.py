@@ -176,7 +176,7 @@ class Pendulum(Component):
     theta : RealOutput (rad, 2)
         ``{phi_a, phi_b}``, deflection about ``e1`` and ``e2``.
     f_slosh : RealOutput (N, 3)
-        Force of the pendulum on frame_a (at the hinge load path), resolved in frame_a.
+        Force of the pendulum on frame_a (transmitted through the hinge), resolved in frame_a.
     t_slosh : RealOutput (N.m, 3)
         Torque of the pendulum on frame_a about frame_a's origin, resolved in frame_a.
     r_m : RealOutput (m, 3)

@@ -140,6 +140,7 @@ def export_fmu(model, path, fmi_version: str = "2.0", kind: str = "cs", *, model
         ("int", "vlvl_pmin_set", [p.min is not None for p in fp]),
         ("int", "vlvl_pmax_set", [p.max is not None for p in fp]),
         ("int", "vlvl_state_fixed", [bool(model.reduced.unknowns[j].fixed) for j in states]),
+        ("double", "vlvl_x_nominal", [abs(model.reduced.unknowns[j].nominal or 1.0) or 1.0 for j in states]),
     ]
     work = tmpdir()
     try:

@@ -565,7 +565,7 @@ static double wrms(const double *e, const double *y0, const double *y1, double r
     int i;
     double s = 0.0;
     for (i = 0; i < NX; i++) {
-        double sc = atol + rtol * fmax(fabs(y0[i]), fabs(y1[i]));
+        double sc = atol * vlvl_x_nominal[i] + rtol * fmax(fabs(y0[i]), fabs(y1[i]));
         s += (e[i] / sc) * (e[i] / sc);
     }
     return NX ? sqrt(s / NX) : 0.0;
@@ -788,7 +788,7 @@ static int method_step(Inst *c, double t, const double *x0, const double *f0, do
             for (i = 0; i < 3; i++) {
                 double dz = RAD_T[i][0] * dW[0] + RAD_T[i][1] * dW[1] + RAD_T[i][2] * dW[2], sc, d;
                 Z[i * n + k] = RAD_T[i][0] * W[k] + RAD_T[i][1] * W[n + k] + RAD_T[i][2] * W[2 * n + k];
-                sc = atol + rtol * fmax(fabs(x0[k]), fabs(x0[k] + Z[i * n + k]));
+                sc = atol * vlvl_x_nominal[k] + rtol * fmax(fabs(x0[k]), fabs(x0[k] + Z[i * n + k]));
                 d = dz / sc;
                 s2 += d * d;
             }
@@ -1568,7 +1568,7 @@ fmi2Status fmi2GetNominalsOfContinuousStates(fmi2Component comp, fmi2Real xn[], 
     size_t k;
     if (!c) return fmi2Error;
     if (nx != NX) return ERR(c, "fmi2GetNominalsOfContinuousStates: expected %d states", NX);
-    for (k = 0; k < nx; k++) xn[k] = 1.0;
+    for (k = 0; k < nx; k++) xn[k] = vlvl_x_nominal[k];
     return fmi2OK;
 }
 

@@ -626,3 +626,16 @@ def test_two_crossings_in_one_communication_step(tmp_path, method):
     assert r["n_up"][-1] == 1 and r["n_down"][-1] == 1
     assert r["t_up"][-1] == pytest.approx(0.45, abs=1e-9)
     assert r["t_down"][-1] == pytest.approx(0.65, abs=1e-9)
+
+
+def test_both_interfaces_in_one_fmu(models, tmp_path):
+    path = export_fmu(models["oscillator"], tmp_path / "osc_both.fmu", kind="both", stop_time=5.0,
+                      cross_platforms=())
+    assert validate_fmu(path) == []
+    md = read_model_description(path)
+    assert md.modelExchange is not None and md.coSimulation is not None
+    res = models["oscillator"].simulate(5.0, 0.01, event_rows=False)
+    for fmi_type in ("ModelExchange", "CoSimulation"):
+        r = simulate_fmu(path, fmi_type=fmi_type, stop_time=5.0, output_interval=0.01, output=["mass.s"],
+                         relative_tolerance=TOL)
+        assert _max_rel(r, res, ["mass.s"])["mass.s"] < 1e-4

@@ -64,8 +64,8 @@ def export_fmu(model, path, fmi_version: str = "2.0", kind: str = "cs", *, model
     ----------
     fmi_version : "2.0"
         Only FMI 2.0 is supported.
-    kind : "cs" or "me"
-        Co-Simulation (embedded integrator) or Model Exchange.
+    kind : "cs", "me" or "both"
+        Co-Simulation (embedded integrator), Model Exchange, or one FMU with both interfaces.
     model_identifier : str, optional
         Name of the shared library (default: the model name made a C identifier).
     start_time, stop_time, tolerance, step_size
@@ -90,8 +90,8 @@ def export_fmu(model, path, fmi_version: str = "2.0", kind: str = "cs", *, model
     if str(fmi_version) not in ("2", "2.0"):
         raise FmuExportError(f"FMI version {fmi_version} is not supported; use fmi_version='2.0'")
     kind = str(kind).lower()
-    if kind not in ("cs", "me"):
-        raise FmuExportError(f"kind must be 'cs' or 'me', not {kind!r}")
+    if kind not in ("cs", "me", "both"):
+        raise FmuExportError(f"kind must be 'cs', 'me' or 'both', not {kind!r}")
     if cs_method not in ("auto", "radau5", "trbdf2"):
         raise FmuExportError(f"cs_method must be 'auto', 'radau5' or 'trbdf2', not {cs_method!r}")
     from ...core.simulator import Simulation
@@ -167,7 +167,8 @@ def export_fmu(model, path, fmi_version: str = "2.0", kind: str = "cs", *, model
                                source_files=["vlvl_fmu.c", "vlvl_model.c"],
                                description=(model.flat.description if hasattr(model.flat, "description")
                                             else "") or f"vlvl model {model.name}")
-        readme = (f"vlvl FMU of {model.name} (FMI 2.0 {'Co-Simulation' if kind == 'cs' else 'Model Exchange'}).\n"
+        what = {"cs": "Co-Simulation", "me": "Model Exchange", "both": "Model Exchange and Co-Simulation"}[kind]
+        readme = (f"vlvl FMU of {model.name} (FMI 2.0 {what}).\n"
                   "Rebuild: cc -shared -fPIC -O2 -Isources sources/vlvl_fmu.c sources/vlvl_model.c "
                   f"-o {ident}.so -lm   (MSVC: cl /LD /O2 /Isources sources\\vlvl_fmu.c sources\\vlvl_model.c "
                   f"/Fe:{ident}.dll)\n")

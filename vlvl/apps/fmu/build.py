@@ -53,7 +53,8 @@ def model_data_header(*, guid, model_identifier, kind, sizes, arrays, tol):
     out = ["/* Model data of a vlvl FMU (generated). */\n", "#ifndef VLVL_MODEL_DATA_H\n#define VLVL_MODEL_DATA_H\n"]
     out.append(f"#define VLVL_GUID {_c_string(guid)}\n")
     out.append(f"#define VLVL_MODEL_IDENTIFIER {_c_string(model_identifier)}\n")
-    out.append(f"#define VLVL_HAS_ME {1 if kind == 'me' else 0}\n#define VLVL_HAS_CS {1 if kind == 'cs' else 0}\n")
+    out.append(f"#define VLVL_HAS_ME {1 if kind in ('me', 'both') else 0}\n"
+               f"#define VLVL_HAS_CS {1 if kind in ('cs', 'both') else 0}\n")
     out.append(f"#define VLVL_DEFAULT_TOL {tol!r}\n")
     for k, v in sizes.items():
         out.append(f"#define {k} {int(v)}\n")

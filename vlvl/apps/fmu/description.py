@@ -193,7 +193,7 @@ def _fmt(x: float) -> str:
 
 def model_description(model, fns, vars_, state_pos, deriv_pos, *, guid, model_identifier, kind, n_ind,
                       directional, experiment, source_files, description=""):
-    """The modelDescription.xml text (``kind``: "me" or "cs")."""
+    """The modelDescription.xml text (``kind``: "me", "cs" or "both")."""
     L = model.layout
     names = [v.name for v in vars_]
     naming = "structured" if all(is_structured(n) for n in names) else "flat"
@@ -229,13 +229,15 @@ def model_description(model, fns, vars_, state_pos, deriv_pos, *, guid, model_id
               f' canGetAndSetFMUstate="false" canSerializeFMUstate="false"'
               f' providesDirectionalDerivative="{"true" if directional else "false"}"')
     files = "".join(f'<File name="{f}"/>' for f in source_files)
-    if kind == "me":
+    if kind in ("me", "both"):
         out.append(f'  <ModelExchange {common} completedIntegratorStepNotNeeded="true">')
-    else:
+        out.append(f'    <SourceFiles>{files}</SourceFiles>')
+        out.append('  </ModelExchange>')
+    if kind in ("cs", "both"):
         out.append(f'  <CoSimulation {common} canHandleVariableCommunicationStepSize="true"'
                    f' canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false">')
-    out.append(f'    <SourceFiles>{files}</SourceFiles>')
-    out.append('  </ModelExchange>' if kind == "me" else '  </CoSimulation>')
+        out.append(f'    <SourceFiles>{files}</SourceFiles>')
+        out.append('  </CoSimulation>')
     if units:
         out.append('  <UnitDefinitions>')
         for u in units:

@@ -34,7 +34,9 @@ later subsystems extend the bus without rewiring):
     ``m`` [kg] total mass, ``r_CM`` [m] centre of mass in F_S, ``I`` [kg.m2] inertia about the
     total centre of mass resolved in F_S, ``{I_11, I_22, I_33, I_21, I_31, I_32}``.
 ``tanks`` (:class:`TanksBus`)
-    filled by the tanks assembly (fill levels, pendulum angles, slosh loads, per tank).
+    the tanks assembly's bus joined in (fill levels, pendulum angles about ``x_S``/``y_S``, slosh
+    loads, per tank; ``vlvl/tanks/interfaces.py``); recorded as ``tanksAssembly.bus.<name>`` (and
+    ``bus.tanks.<name>`` for scalars).
 ``tvc``, ``legs``, ``contact`` (:class:`TvcBus`, :class:`LegsBus`, :class:`ContactBus`)
     filled by the corresponding subsystem variants (empty for the ``No...`` variants).
 """

@@ -126,7 +126,10 @@ class GenericVehicle(Component):
     ----------
     ``bus.kinematics.*``, ``bus.mass.*`` (dry + liquid; the liquid is counted as a point mass at its
     centre of mass because the tanks bus carries no liquid inertia), ``bus.tanks.*`` (the tanks
-    assembly's bus), ``bus.tvc.*``, ``bus.legs.*``, ``bus.contact.*``.
+    assembly's bus), ``bus.tvc.*``, ``bus.legs.*``, ``bus.contact.*``. Signals written by a subsystem
+    into its own bus are recorded under the subsystem's name (``tanksAssembly.bus.theta1_norm[2,1]``);
+    scalar ones also as ``bus.tanks.<name>`` (the core records no vehicle-bus alias for vector
+    signals of a joined bus).
     """
 
     DRY_BODY: dict = {}

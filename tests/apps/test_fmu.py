@@ -639,3 +639,29 @@ def test_both_interfaces_in_one_fmu(models, tmp_path):
         r = simulate_fmu(path, fmi_type=fmi_type, stop_time=5.0, output_interval=0.01, output=["mass.s"],
                          relative_tolerance=TOL)
         assert _max_rel(r, res, ["mass.s"])["mass.s"] < 1e-4
+
+
+class SoftBall(vl.Component):
+    """A ball on a stiff spring-damper ground: the relation h < 0 switches the equations (mode change)."""
+
+    k = vl.Parameter(1e4)
+    d = vl.Parameter(10.0)
+    h = vl.Variable(1.0, fixed=True)
+    v = vl.Variable(0.0, fixed=True)
+    f = vl.Variable()
+
+    def equations(self):
+        import casadi as ca
+        self.eq(self.der(self.h), self.v)
+        self.eq(self.f, ca.if_else(self.h < 0, -self.k * self.h - self.d * self.v, 0.0))
+        self.eq(self.der(self.v), -9.81 + self.f)
+
+
+@pytest.mark.parametrize("kind", ["cs", "me"])
+def test_relation_in_equations(tmp_path, kind):
+    m = vl.compile(SoftBall())
+    assert m.relation_in_equations.all()
+    path = export_fmu(m, tmp_path / f"soft_{kind}.fmu", kind=kind, stop_time=3.0, cross_platforms=())
+    res = m.simulate(3.0, 0.01, event_rows=False)
+    r = simulate_fmu(path, stop_time=3.0, output_interval=0.01, output=["h", "v"], relative_tolerance=TOL)
+    assert max(_max_rel(r, res, ["h", "v"]).values()) < 1e-4

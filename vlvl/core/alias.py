@@ -48,7 +48,7 @@ def _classify(res: ca.SX, var_syms: dict, param_names: set):
     return ("bind", vs[0].name(), offset)
 
 
-def eliminate_aliases(flat, keep_names: set) -> AliasResult:
+def eliminate_aliases(flat, keep_names: set, known: set | None = None) -> AliasResult:
     """Remove alias and parameter-binding equations from ``flat`` in place.
 
     Alias relations are affine, ``a = +-b + offset(parameters)``, as written by
@@ -56,6 +56,8 @@ def eliminate_aliases(flat, keep_names: set) -> AliasResult:
     """
     result = AliasResult()
     param_names = {p.name for p in flat.parameters}
+    # known signals (input coefficients, time) may define a variable that is never differentiated
+    known = set(known or ())
     pvals = (ca.vertcat(*[p.sym for p in flat.parameters]), ca.DM([p.value for p in flat.parameters])) \
         if flat.parameters else None
 
@@ -97,6 +99,12 @@ def eliminate_aliases(flat, keep_names: set) -> AliasResult:
                 keep_eqs.append(eq)      # unchanged since it was last found not to be an alias
                 continue
             c = _classify(eq.res, var_syms, param_names)
+            if c is None and known and names & known:
+                c = _classify(eq.res, var_syms, param_names | known)
+                if c is not None and c[0] != "bind":
+                    c = None     # time-varying offsets would break der(); keep as an equation
+                elif c is not None:
+                    c = c + (True,)    # time-varying binding: only if nothing in its class is differentiated
             if c is None:
                 eq._not_alias = names
                 keep_eqs.append(eq)
@@ -117,9 +125,13 @@ def eliminate_aliases(flat, keep_names: set) -> AliasResult:
                 changed = True
             else:
                 bind_cands.append((eq, c))
-        for eq, (_, a, expr) in bind_cands:
+        for eq, cand in bind_cands:
+            _, a, expr = cand[:3]
             ra, sa, oa = find(a)
             if ra in binds or ra in keep_names:
+                keep_eqs.append(eq)
+                continue
+            if len(cand) > 3 and any(n in flat.der for n in [ra] + [m for m in parent if find(m)[0] == ra]):
                 keep_eqs.append(eq)
                 continue
             binds[ra] = (expr - oa) / sa

@@ -213,11 +213,20 @@ class Bus(Connector):
 
 
 class SubBus:
-    """Declares a nested, typed sub-bus on a :class:`Bus` subclass."""
+    """Declares a nested, typed sub-bus on a :class:`Bus` subclass: ``tanks = SubBus(TanksBus)``."""
 
     def __init__(self, bus_type: type = Bus, description: str = ""):
         self.bus_type = bus_type
         self.description = description
+        self.name = None
+
+    def __set_name__(self, owner, name):
+        self.name = name
+
+    def __get__(self, obj, objtype=None):
+        if obj is None:
+            return self
+        return obj._entries[self.name]
 
 
 def _subbus_decls(cls) -> dict[str, SubBus]:

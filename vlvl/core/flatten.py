@@ -374,7 +374,8 @@ def flatten(root: Component) -> FlatDAE:
                 syms[id(b.owner)].setdefault(f"{b.name}.{el[2]}", value)
                 alias = f"{b.owner.path}.{b.name}.{el[2]}" if b.owner.path else f"{b.name}.{el[2]}"
                 if alias != name:
-                    flat.extra_names[alias] = name
+                    for a_el, n_el in zip(element_names(alias, ref.shape), element_names(name, ref.shape)):
+                        flat.extra_names[a_el] = n_el
 
     # bindings
     def resolve_binding(comp, key, val, depth=0):

@@ -132,7 +132,9 @@ def compile(component, *, name: str | None = None, codegen: bool = False) -> Mod
 
     # ---- alias elimination
     tstage = _time.perf_counter()
-    aliases = eliminate_aliases(flat, keep_names=set())
+    known = {"time"} | {s_.name() for _, cs in real_inputs for s_ in cs} | \
+        {s_.name() for _, s_ in disc_inputs} | ({ta.name(), tb.name()} if real_inputs else set())
+    aliases = eliminate_aliases(flat, keep_names=set(), known=known)
     eliminate_derivative_aliases(flat, aliases, keep_names=set())
     timings["alias"] = _time.perf_counter() - tstage
 

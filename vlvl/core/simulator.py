@@ -675,7 +675,9 @@ class Simulation:
                 continue
             dv_new, cond, fire, w_new = [np.asarray(x).ravel() for x in m.f_event(w, self.p, dd, u, t)]
             if np.any(fire):
-                fired_any += [m.flat.whens[j].component or "(root)" for j in np.flatnonzero(fire)]
+                fired_any += [(m.flat.whens[j].component or "(root)") +
+                              (f" ({m.flat.whens[j].description})" if m.flat.whens[j].description else "")
+                              for j in np.flatnonzero(fire)]
             reinit = not np.array_equal(w_new, w)
             g = np.asarray(m.f_ind(w_new, self.p, self._d(dv_new, r, cond), u, t)).ravel()
             r_new = self._rel_from_g(g, r)

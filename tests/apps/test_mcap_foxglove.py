@@ -182,3 +182,28 @@ def test_non_vehicle_results_have_no_foxglove_channels(tmp_path):
         topics = {ch.topic for ch in reader.get_summary().channels.values()}
         meta = {m.name for m in reader.iter_metadata()}
     assert "/tf" not in topics and "/scene" not in topics and "foxglove" not in meta
+
+
+def test_callisto_slosh_scenario_log(tmp_path):
+    """The vehicle inside the closed-loop scenario (prefix ``vehicle.``) gets the same frame tree."""
+    from vlvl.apps.scenarios import get_scenario
+    sc = get_scenario("callisto-slosh")
+    model = vl.compile(sc.build())
+    res = model.simulate(t_end=0.3, dt_out=0.1, inputs=sc.inputs)
+    path = res.to_mcap(tmp_path / "slosh.mcap", model=model)
+    v_tf = _validator(_vendored("FrameTransform"))
+    v_sc = _validator(_vendored("SceneUpdate"))
+    with open(path, "rb") as fh:
+        reader = make_reader(fh, validate_crcs=True)
+        msgs = [(ch.topic, m.log_time, json.loads(m.data))
+                for _, ch, m in reader.iter_messages(topics=["/tf", "/scene"])]
+        meta = {m.name: dict(m.metadata) for m in reader.iter_metadata()}
+    assert meta["foxglove"]["vehicle_prefix"] == "vehicle."
+    for topic, _, d in msgs:
+        (v_tf if topic == "/tf" else v_sc).validate(d)
+    body = [d for topic, _, d in msgs if topic == "/tf" and d["child_frame_id"] == "body"]
+    assert len(body) == len(res.t)
+    for k, d in enumerate(body):
+        np.testing.assert_allclose([d["translation"][c] for c in "xyz"],
+                                   [res[f"vehicle.body.r_0[{i}]"][k] for i in (1, 2, 3)], rtol=0, atol=1e-12)
+    assert sum(topic == "/scene" for topic, _, _ in msgs) >= 1

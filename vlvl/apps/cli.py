@@ -116,11 +116,18 @@ def write_plots(result, plots, out_dir, stem) -> list[Path]:
     return paths
 
 
+def _bus_names(res):
+    """The output bus (names with a ``bus`` component) when the model has one, else everything."""
+    names = res.names()
+    bus = [n for n in names if n.startswith("bus.") or ".bus." in n]
+    return bus or names
+
+
 def _write_logs(res, model, scenario, out_dir, metadata) -> tuple[Path, Path]:
     out_dir.mkdir(parents=True, exist_ok=True)
     csv_path = out_dir / f"{scenario.name}.csv"
     mcap_path = out_dir / f"{scenario.name}.mcap"
-    res.to_csv(csv_path)
+    res.to_csv(csv_path, names=_bus_names(res))
     res.to_mcap(mcap_path, model=model, metadata=metadata)
     return csv_path, mcap_path
 

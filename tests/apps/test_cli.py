@@ -224,3 +224,11 @@ def test_module_help_in_subprocess(tmp_path):
     assert proc.returncode == 0, proc.stderr
     assert "usage: vlvl" in proc.stdout
     assert "RuntimeWarning" not in proc.stderr
+
+
+def test_true_intervals_for_shading():
+    import numpy as np
+    from vlvl.apps.cli import _true_intervals
+    t = np.linspace(0.0, 10.0, 11)
+    flag = (t >= 3) & (t < 6) | (t >= 9)
+    assert _true_intervals(t, flag) == [(3.0, 6.0), (9.0, 10.0)]

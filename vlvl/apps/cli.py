@@ -20,6 +20,8 @@ import sys
 import time as _time
 from pathlib import Path
 
+import numpy as np
+
 from .. import __version__
 from ..core import SimulationError, VlvlError, compile as _compile
 from .scenarios import Registry, UnknownNameError
@@ -78,8 +80,26 @@ def _unit_label(units: dict, names) -> str:
     return ", ".join(us)
 
 
-def write_plots(result, plots, out_dir, stem) -> list[Path]:
-    """One PNG per ``(title, [signal names])`` entry: ``out_dir/stem_<k>.png`` (k from 1)."""
+def _true_intervals(t, flag):
+    """(start, end) of the intervals where a Boolean signal is true."""
+    on = np.asarray(flag) > 0.5
+    out, start = [], None
+    for k in range(len(t)):
+        if on[k] and start is None:
+            start = t[k]
+        elif not on[k] and start is not None:
+            out.append((start, t[k]))
+            start = None
+    if start is not None:
+        out.append((start, t[-1]))
+    return out
+
+
+def write_plots(result, plots, out_dir, stem, shade=None) -> list[Path]:
+    """One PNG per ``(title, [signal names])`` entry: ``out_dir/stem_<k>.png`` (k from 1).
+
+    ``shade`` names a Boolean signal whose true intervals are shaded in every plot.
+    """
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
@@ -104,6 +124,10 @@ def write_plots(result, plots, out_dir, stem) -> list[Path]:
                     ax.plot(result.t, y[:, j], label=f"{s}[{j + 1}]")
         for te, _ in result.events[:200]:
             ax.axvline(te, color="0.85", linewidth=0.6, zorder=0)
+        if shade and shade in result:
+            for j, (a, b) in enumerate(_true_intervals(result.t, result[shade])):
+                ax.axvspan(a, b, color="tab:orange", alpha=0.15, zorder=0,
+                           label=f"{shade} true" if j == 0 else None)
         ax.set_title(title)
         ax.set_xlabel("time [s]")
         ax.set_ylabel(_unit_label(units, present))
@@ -170,7 +194,8 @@ def _cmd_run(args, reg: Registry) -> int:
         return _error(str(exc))
 
     csv_path, mcap_path = _write_logs(res, model, scenario, out_dir, metadata)
-    pngs = [] if args.no_plots else write_plots(res, scenario.plots, out_dir, scenario.name)
+    pngs = [] if args.no_plots else write_plots(res, scenario.plots, out_dir, scenario.name,
+                                                 shade=getattr(scenario, "shade", None))
     print(f"output folder: {out_dir.resolve()}")
     print(f"  {mcap_path.name}, {csv_path.name}" + "".join(f", {p.name}" for p in pngs))
     st = res.stats

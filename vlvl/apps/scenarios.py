@@ -43,6 +43,8 @@ class Scenario:
         Parameter overrides by dotted path applied by default (``--set`` wins).
     plots : list of (title, [signal names])
         One PNG per entry; signals are recorded names.
+    shade : str, optional
+        A Boolean signal whose true intervals are shaded in every plot (e.g. suppressSloshing).
     """
 
     name: str
@@ -53,6 +55,7 @@ class Scenario:
     dt_out: float | None = None
     params: dict = field(default_factory=dict)
     plots: list = field(default_factory=list)
+    shade: str | None = None
 
 
 class UnknownNameError(VlvlError):

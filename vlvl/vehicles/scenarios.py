@@ -167,7 +167,7 @@ def _slosh_plots():
     plots = []
     tanks_bus = "vehicle.tanksAssembly.bus"
     for k, tank in enumerate(("LOX", "LH2"), start=1):
-        plots.append((f"{tank} pendulum angles about x_S, y_S / theta_max (suppressSloshing 30.5-40 s)",
+        plots.append((f"{tank} pendulum angles about x_S, y_S / theta_max (shaded: suppressSloshing)",
                       [f"{tanks_bus}.theta1_norm[{k},1]", f"{tanks_bus}.theta1_norm[{k},2]"]))
     plots += [
         ("suppressSloshing (1 = pendula held at neutral)", [sup]),
@@ -191,6 +191,7 @@ def _callisto_slosh() -> Scenario:
         t_end=50.0,
         dt_out=0.02,
         plots=_slosh_plots(),
+        shade="controller.suppressSloshing",
     )
 
 

@@ -54,6 +54,8 @@ typedef struct {
     int p_changed;          /* a tunable parameter was set after initialization */
     double ev_hist[14];     /* times of the last state events that fired a when clause (Zeno detection) */
     int ev_n, last_fired;
+    double burst_t0;        /* start time of the current burst of state events */
+    long burst_n;
     int x_set[MAX1(NX)];    /* start value of state k set by the importer (then held, like simulate(start=...)) */
     int u_changed;          /* an input was changed after initialization (CS: event iteration at doStep) */
     double next_event_time;
@@ -359,7 +361,8 @@ static fmi2Status event_iteration_(Inst *c, const double *forced, int init, int 
         fmi2Status s = compute(c);
         if (s != fmi2OK) return s;
     }
-    if (!init && depth < 5 && project_relations(c)) {
+    /* ME only: the importer restarts on the root itself; in CS the located state is past the crossing */
+    if (!init && depth < 5 && c->type == fmi2ModelExchange && project_relations(c)) {
         int x2 = 0;
         fmi2Status s = event_iteration_(c, NULL, 0, &x2, depth + 1);
         if (xchanged) *xchanged |= x2;
@@ -377,6 +380,15 @@ static fmi2Status event_iteration(Inst *c, const double *forced, int init, int *
 static fmi2Status zeno_check(Inst *c) {
     int i, geometric = 1, tiny = 1;
     double dts[13], span = c->stop_defined ? fmax(c->t_stop - c->t_start, 1e-300) : 1.0, r = 1.0;
+    /* any 200 state events within 1e-9 of the time span: chattering between modes */
+    if (c->burst_n == 0 || c->t - c->burst_t0 > 1e-9 * fmax(span, 1e-300)) {
+        c->burst_t0 = c->t;
+        c->burst_n = 1;
+    } else if (++c->burst_n >= 200) {
+        return ERR(c, "t = %.17g: chattering, %ld state events within %.3g s (the relations switch back and "
+                      "forth; model.simulate may resolve this mode change differently)", c->t, c->burst_n,
+                   c->t - c->burst_t0);
+    }
     if (!c->last_fired) return fmi2OK;
     if (c->ev_n == 14) memmove(c->ev_hist, c->ev_hist + 1, sizeof(double) * 13);
     else c->ev_n++;
@@ -436,6 +448,8 @@ static void next_time_event(Inst *c) {
 static void set_defaults(Inst *c) {
     int i;
     c->ev_n = 0;
+    c->burst_n = 0;
+    c->burst_t0 = 0.0;
     for (i = 0; i < NX; i++) c->x_set[i] = 0;
     memcpy(c->x, vlvl_x0, sizeof(double) * MAX1(NX));
     memcpy(c->z, vlvl_z0, sizeof(double) * MAX1(NZ));
@@ -989,7 +1003,14 @@ static fmi2Status do_step(Inst *c, double t_end) {
                 {
                     int xch;
                     fmi2Status s;
-                    logmsg(c, fmi2OK, "logEvents", "state event at t = %.17g", c->t);
+                    if (c->logging && (c->log_events || c->log_all)) {
+                        char buf[256];
+                        int pos = 0;
+                        buf[0] = 0;
+                        for (i = 0; i < NR && pos < 200; i++)
+                            if (fb[i] >= 0) pos += snprintf(buf + pos, sizeof buf - (size_t)pos, " r%d=%d", i + 1, (int)fb[i]);
+                        logmsg(c, fmi2OK, "logEvents", "state event at t = %.17g:%s", c->t, buf);
+                    }
                     s = event_iteration(c, fb, 0, &xch);
                     if (s != fmi2OK) return s;
                     s = zeno_check(c);

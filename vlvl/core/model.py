@@ -538,7 +538,10 @@ class Model:
                          event_rows=event_rows, detect_dt=detect_dt, chunk=chunk)
         return sim.run()
 
-    def export_fmu(self, path, fmi_version: str = "2.0", kind: str = "cs"):
-        """Export an FMU. Not available in this version (see docs/architecture.md)."""
-        from .errors import VlvlError
-        raise VlvlError("FMU export is not implemented yet in this version of vlvl")
+    def export_fmu(self, path, fmi_version: str = "2.0", kind: str = "cs", **options):
+        """Export a self-contained FMI 2.0 FMU (``kind`` "cs", "me" or "both"); see docs/simulink.md.
+
+        Implemented in :mod:`vlvl.apps.fmu` (imported lazily: the apps layer sits above core).
+        """
+        from ..apps.fmu import export_fmu
+        return export_fmu(self, path, fmi_version=fmi_version, kind=kind, **options)

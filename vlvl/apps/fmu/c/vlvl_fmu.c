@@ -178,8 +178,10 @@ static int solve_z(Inst *c, const double *x, double *z, double t) {
     double R[NZ];
     double *Rz = c->C;
     int *piv = c->piv;
+    double nr_prev = INFINITY, nd = INFINITY;
     for (it = 0; it < 60; it++) {
-        double nr = 0.0, nd = 0.0;
+        double nr = 0.0;
+        nd = 0.0;
         if (call6(c, F_RES, x, z, t, R, NULL, NULL, NULL)) return -1;
         for (i = 0; i < NZ; i++) nr = fmax(nr, fabs(R[i]));
         if (!isfinite(nr)) return -1;
@@ -192,8 +194,11 @@ static int solve_z(Inst *c, const double *x, double *z, double t) {
             nd = fmax(nd, fabs(R[i]) / (1.0 + fabs(z[i])));
         }
         if (nd <= 1e-12 || (nr <= 1e-14 && nd <= 1e-9)) return 0;
+        /* rounding floor: the residual no longer decreases and the step is already tiny */
+        if (nd <= 1e-9 && nr >= 0.5 * nr_prev) return 0;
+        nr_prev = nr;
     }
-    return -1;
+    return nd <= 1e-8 ? 0 : -1;
 #else
     (void)c; (void)x; (void)z; (void)t;
     return 0;

@@ -128,6 +128,7 @@ def export_fmu(model, path, fmi_version: str = "2.0", kind: str = "cs", *, model
         ("int", "vlvl_states", states), ("int", "vlvl_zrem", zrem),
         ("double", "vlvl_x0", x0), ("double", "vlvl_z0", w0[zrem]), ("double", "vlvl_p0", L.p_values),
         ("double", "vlvl_u0", u_start), ("double", "vlvl_dv_start", L.dv_start),
+        ("double", "vlvl_r0", np.asarray(d0, dtype=float)[len(L.dv):len(L.dv) + len(L.r)]),
         ("int", "vlvl_strict", model.relation_strict), ("int", "vlvl_time_only", model.relation_time_only),
         ("int", "vlvl_v_index", fns.real_input_u),
         ("int", "vlvl_real_kind", [KIND_CODE[v.kind] for v in reals]),

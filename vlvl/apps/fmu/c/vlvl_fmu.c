@@ -552,7 +552,8 @@ static fmi2Status initialize(Inst *c) {
     fmi2Status s;
     for (i = 0; i < NDV; i++) c->d[i] = vlvl_dv_start[i];
     for (i = 0; i < NC; i++) cc[i] = 1.0;
-    for (i = 0; i < NR; i++) r[i] = 0.0;
+    /* relation values of the exported consistent point: the modes the algebraic Newton starts in */
+    for (i = 0; i < NR; i++) r[i] = vlvl_r0[i];
     c->dirty = 1;
     if (solve_z(c, c->x, c->z, c->t))
         return ERR(c, "initialization: Newton for the implicit algebraic unknowns does not converge");

@@ -37,3 +37,22 @@ def test_callisto_cs_fmu_matches_simulate(tmp_path):
         ref = np.interp(r["time"], res.t, res[o])
         scale = max(np.ptp(ref), np.max(np.abs(ref)))
         assert np.max(np.abs(r[o] - ref)) <= 1e-4 * scale, o     # measured: 3e-10 .. 2e-7 of the scale
+
+
+@pytest.mark.slow
+@pytest.mark.skipif(not compiler_available(), reason="needs a C compiler")
+def test_multibody_pendulum_cs_fmu_matches_simulate(tmp_path):
+    import sys
+    from pathlib import Path
+    sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "examples" / "msl"))
+    import _runner
+    mod = _runner.load_example(_runner.HERE / "Modelica.Mechanics.MultiBody.Examples.Elementary.Pendulum.py")
+    model = vlvl.compile(mod.build())
+    path = tmp_path / "pendulum.fmu"
+    model.export_fmu(str(path), kind="cs")
+    res = model.simulate(t_end=5.0, dt_out=0.01)
+    r = fmpy.simulate_fmu(str(path), stop_time=5.0, output_interval=0.01, output=["rev.phi", "rev.w"],
+                          relative_tolerance=1e-8)
+    for o in ("rev.phi", "rev.w"):
+        ref = np.interp(r["time"], res.t, res[o])
+        assert np.max(np.abs(r[o] - ref)) <= 1e-4 * np.ptp(ref), o

@@ -58,6 +58,8 @@ def is_structured(name: str) -> bool:
 
 @dataclass
 class FmuVar:
+    """One scalar variable of the modelDescription: name, type, causality, variability and where its value lives."""
+
     name: str
     vtype: str                 # Real, Integer, Boolean
     kind: str

@@ -42,6 +42,8 @@ def _dense(e):
 
 @dataclass
 class FmuFunctions:
+    """The CasADi functions code-generated into an FMU and the index sets they work on."""
+
     functions: list           # ca.Function, in the order of the table above
     states: list              # indices into w
     zrem: list

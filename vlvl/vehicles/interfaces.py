@@ -6,6 +6,9 @@ Every contract mounts on the structure frame F_S of the vehicle (``frame_struct`
 the matching group of its :class:`~vlvl.buses.VehicleBus` (``bus.tvc``, ``bus.legs``,
 ``bus.contact``). Frames and signs: ``vlvl/buses/vehicle_bus.py``.
 
+``TvcContract`` and ``NoTvc`` live in :mod:`vlvl.tvc.interfaces` (the TVC subsystem package); they
+are re-exported here so that ``from vlvl.vehicles.interfaces import TvcContract`` keeps working.
+
 =================  ===================================================================  ============
 contract           ports                                                                none variant
 =================  ===================================================================  ============
@@ -24,46 +27,9 @@ from __future__ import annotations
 
 import casadi as ca
 
-from ..core import BooleanInput, Bus, Component, Port, RealInput
-from ..multibody.frames import Frame_a, Frame_b, propagate, set_kinematics, transmit_forces
-
-
-class TvcContract(Component):
-    """Contract of the thrust vector control system (paper §5).
-
-    Ports
-    -----
-    frame_mount : Frame
-        Structure frame at the engine gimbal point (parallel to F_S).
-    frame_engine : Frame
-        Engine frame: origin at the gimbal point, ``z`` along the engine axis towards the vehicle
-        nose (thrust direction for an undeflected engine). The vehicle applies ``Thrust`` here,
-        resolved in this frame.
-    beta1, beta2 : RealInput (rad)
-        Gimbal angle commands of the two actuators (about the engine frame's ``x`` and ``y`` axes).
-    bus : Bus
-        TVC signals (joined to ``bus.tvc`` of the vehicle).
-    """
-
-    partial = True
-    frame_mount = Port(Frame_a, "Structure frame at the gimbal point")
-    frame_engine = Port(Frame_b, "Engine frame (thrust acts here)")
-    beta1 = RealInput(unit="rad", description="Gimbal angle command 1 (about x)")
-    beta2 = RealInput(unit="rad", description="Gimbal angle command 2 (about y)")
-    bus = Port(Bus, "TVC signals")
-
-
-class NoTvc(TvcContract):
-    """The none variant: the engine is rigidly fixed, ``frame_engine`` coincides with ``frame_mount``;
-    ``beta1``/``beta2`` are ignored; no bus signals."""
-
-    partial = False
-
-    def equations(self):
-        Z = ca.SX.zeros(3)
-        I3 = ca.SX.eye(3)
-        set_kinematics(self, self.frame_engine, propagate(self.frame_mount, Z, Z, Z, I3, Z, Z))
-        transmit_forces(self, self.frame_mount, self.frame_engine, Z, I3)
+from ..core import BooleanInput, Bus, Component, Port
+from ..multibody.frames import Frame_a, Frame_b
+from ..tvc.interfaces import NoTvc, TvcContract  # noqa: F401 - moved to vlvl.tvc, re-exported here
 
 
 class LegsContract(Component):

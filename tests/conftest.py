@@ -1,9 +1,44 @@
-"""Shared pytest configuration: make the repository importable without installation."""
+"""Shared pytest configuration.
+
+* Makes the repository importable without installation.
+* ``DATA``: the vendored reference data (``tests/data/refdata``, synced by ``scripts/sync_refdata.py``);
+  no test reads anything outside the repository.
+* Under ``CI=true`` (set by ``.ci/run``) or ``VLVL_STRICT_REFERENCES=1`` a skipped MSL reference test
+  (``tests/msl/``) is reported as a failure: the validation must never silently disappear.
+"""
 import os
 import sys
+from pathlib import Path
+
+import pytest
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 if ROOT not in sys.path:
     sys.path.insert(0, ROOT)
 
-SHARED = os.path.join(os.path.dirname(ROOT), "shared")
+DATA = Path(ROOT) / "tests" / "data" / "refdata"
+MSL_TESTS = Path(ROOT) / "tests" / "msl"
+
+
+def strict_references() -> bool:
+    """True when a skipped MSL reference test must fail the run."""
+    flags = (os.environ.get("CI", ""), os.environ.get("VLVL_STRICT_REFERENCES", ""))
+    return any(f.strip().lower() in ("1", "true", "yes") for f in flags)
+
+
+def _is_msl_reference(item) -> bool:
+    try:
+        return Path(str(item.path)).resolve().is_relative_to(MSL_TESTS)
+    except (AttributeError, ValueError):
+        return "tests/msl/" in item.nodeid
+
+
+@pytest.hookimpl(hookwrapper=True)
+def pytest_runtest_makereport(item, call):
+    outcome = yield
+    report = outcome.get_result()
+    if report.skipped and strict_references() and _is_msl_reference(item):
+        reason = report.longrepr[2] if isinstance(report.longrepr, tuple) else str(report.longrepr)
+        report.outcome = "failed"
+        report.longrepr = (f"MSL reference test skipped under CI ({reason}); the validation must run: "
+                           f"vendor the reference with scripts/sync_refdata.py")

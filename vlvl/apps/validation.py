@@ -1,6 +1,6 @@
 """Comparison of vlvl results with the Modelica Association's reference results.
 
-The references live in ``../shared/refdata/msl/<ModelName>/`` (CSV with a quoted header,
+The references live in ``tests/data/refdata/msl/<ModelName>/`` (vendored copy of the shared refdata) (CSV with a quoted header,
 ``comparisonSignals.txt``, ``creation.txt``). A signal passes when every reference sample lies in
 a tube around the vlvl result:
 
@@ -26,17 +26,17 @@ import numpy as np
 TOLERANCE = 2e-3
 
 
+def refdata_root() -> Path:
+    """Folder of the vendored reference data: ``<repo>/tests/data/refdata`` (see ``scripts/sync_refdata.py``)."""
+    return Path(__file__).resolve().parents[2] / "tests" / "data" / "refdata"
+
+
 def reference_root() -> Path:
-    """Folder of the MSL references: ``$VLVL_REFDATA`` or ``<repo>/../shared/refdata/msl``."""
+    """Folder of the MSL references: ``$VLVL_REFDATA`` or the vendored ``<repo>/tests/data/refdata/msl``."""
     env = os.environ.get("VLVL_REFDATA")
     if env:
         return Path(env)
-    here = Path(__file__).resolve()
-    for parent in here.parents:
-        cand = parent.parent / "shared" / "refdata" / "msl"
-        if cand.is_dir():
-            return cand
-    return here.parents[3] / "shared" / "refdata" / "msl"
+    return refdata_root() / "msl"
 
 
 @dataclass

@@ -1,7 +1,7 @@
 """Pendulum slosh analog parameters for an upright flat-bottomed circular cylinder.
 
 Classical potential-flow results (Abramson, NASA SP-106, 1966; Dodge, SwRI 2000, ch. 3), as
-collected in ``../shared/refdata/slosh/SLOSH_REFERENCE.md``. For mode ``n`` with
+collected in ``tests/data/refdata/slosh/SLOSH_REFERENCE.md``. For mode ``n`` with
 ``xi_n`` the n-th root of J1'(xi) = 0, tank radius ``R``, fill height ``h`` and axial acceleration
 ``g``:
 

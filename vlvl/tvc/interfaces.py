@@ -72,7 +72,7 @@ EMA_SIGNALS = {
     "v": ("m/s", "stroke speed der(x)"),
     "x_ref": ("m", "stroke command"),
     "w_m": ("rad/s", "motor speed relative to the housing"),
-    "tau_ref": ("N.m", "torque demanded by the EMA controller (C*)"),
+    "tau_cmd": ("N.m", "torque demanded by the EMA controller (C*)"),
     "tau_em": ("N.m", "electromagnetic torque of the motor"),
     "i_q": ("A", "quadrature current of the motor (EM L1: tau_em/K_t)"),
     "F": ("N", "actuator force on the engine attachment (load sensor), > 0 pushes along +x"),
@@ -271,22 +271,23 @@ def check_family(pde, motor, where: str = "") -> str:
     return fp
 
 
-def connect_pde_motor(owner: Component, pde, motor):
-    """Write the connections between a PDE and a motor of the same family inside ``owner``.
+def connect_pde_motor(owner: Component, pde, motor, motor_ports=None):
+    """Check the family of a PDE and a motor, then connect them inside ``owner``; return the family.
 
-    ``pde`` and ``motor`` are the ports-holders to connect: the components themselves, or any
-    objects exposing the same port names (e.g. an ``EmaBody`` that re-exports its motor's ports).
-    Torque family: ``pde.tau -> motor.tau_ref``. Phase family: ``pde.plug_p -- motor.plug_sp``,
-    ``pde.plug_n -- motor.plug_sn``, ``motor.phi_m -> pde.phi_m``, ``motor.w_m -> pde.w_m``.
+    ``motor_ports`` is the component whose ports are connected on the motor side (default: the
+    motor itself; e.g. an :class:`~vlvl.tvc.assemblies.EmaBody` or ``Ema`` that re-exports its
+    motor's family ports under the same names). Torque family: ``pde.tau -> tau_ref``. Phase family:
+    ``pde.plug_p -- plug_sp``, ``pde.plug_n -- plug_sn``, ``phi_m -> pde.phi_m``, ``w_m -> pde.w_m``.
     """
     fam = check_family(pde, motor, owner._path_or_class())
+    m = motor if motor_ports is None else motor_ports
     if fam == TORQUE:
-        owner.connect(pde.tau, motor.tau_ref)
+        owner.connect(pde.tau, m.tau_ref)
     else:
-        owner.connect(pde.plug_p, motor.plug_sp)
-        owner.connect(pde.plug_n, motor.plug_sn)
-        owner.connect(motor.phi_m, pde.phi_m)
-        owner.connect(motor.w_m, pde.w_m)
+        owner.connect(pde.plug_p, m.plug_sp)
+        owner.connect(pde.plug_n, m.plug_sn)
+        owner.connect(m.phi_m, pde.phi_m)
+        owner.connect(m.w_m, pde.w_m)
     return fam
 
 

@@ -538,6 +538,25 @@ class Model:
                          event_rows=event_rows, detect_dt=detect_dt, chunk=chunk)
         return sim.run()
 
+    # ------------------------------------------------------------ trim and linearization
+    def operating_point(self, at=None, **kw):
+        """A consistent operating point (initial point, or ``res.at(t)`` of a result); see
+        :func:`vlvl.core.linearize.operating_point`."""
+        from .linearize import operating_point
+        return operating_point(self, at, **kw)
+
+    def trim(self, free, targets=None, **kw):
+        """Equilibrium or steady operating point by Newton on the reduced DAE; see
+        :func:`vlvl.core.linearize.trim`."""
+        from .linearize import trim
+        return trim(self, free, targets, **kw)
+
+    def linearize(self, at=None, *, inputs=None, outputs=None, **kw):
+        """Exact (A, B, C, D) at an operating point by automatic differentiation; see
+        :func:`vlvl.core.linearize.linearize`."""
+        from .linearize import linearize
+        return linearize(self, at, inputs=inputs, outputs=outputs, **kw)
+
     def export_fmu(self, path, fmi_version: str = "2.0", kind: str = "cs", **options):
         """Export a self-contained FMI 2.0 FMU (``kind`` "cs", "me" or "both"); see docs/simulink.md.
 

@@ -77,8 +77,16 @@ class Result:
         """Value at the end of the run."""
         return self[name][-1]
 
-    def at(self, name: str, t: float) -> float:
-        """Value at time ``t`` (linear interpolation; right limit at events)."""
+    def at(self, name, t: float | None = None):
+        """Value of ``name`` at time ``t`` (linear interpolation; right limit at events).
+
+        ``res.at(t)`` with a time alone gives a :class:`~vlvl.core.linearize.Snapshot` of every
+        recorded value, for ``model.linearize(at=res.at(t))`` or ``model.operating_point(...)``.
+        """
+        if t is None and not isinstance(name, str):
+            from .linearize import Snapshot
+            tq = float(name)
+            return Snapshot(tq, {n: self.at(n, tq) for n in self._names}, dict(self.params), self.model_name)
         tt = self.t
         y = self[name]
         k = np.searchsorted(tt, t, side="right")

@@ -196,3 +196,69 @@ def test_mat_export_and_python_control(tmp_path):
     control = pytest.importorskip("control")
     sys = lin.to_control()
     np.testing.assert_allclose(np.sort_complex(control.poles(sys)), np.sort_complex(lin.poles()), rtol=1e-12)
+
+
+class MassOnGap(vl.Component):
+    """A mass pushed by a constant force onto an elastic gap (contact for s < 0)."""
+
+    def __init__(self, m=1.0, c=1e4, **kw):
+        super().__init__(**kw)
+        from vlvl.mechanics.translational import ElastoGap
+        self.fixed = Fixed()
+        self.gap = ElastoGap(c=c, d=0.0)
+        self.mass = Mass(m=m, s=vl.Start(0.05, fixed=True), v=vl.Start(0.0, fixed=True))
+        self.force = Force()
+        self.f = vl.RealInput(unit="N")
+        self.connect(self.fixed.flange, self.gap.flange_a)
+        self.connect(self.gap.flange_b, self.mass.flange_a)
+        self.connect(self.force.flange, self.mass.flange_b)
+        self.connect(self.f, self.force.f)
+
+
+def test_mode_dependent_linearization_after_events():
+    m, c = 1.0, 1e4
+    model = vl.compile(MassOnGap(m=m, c=c))
+    res = model.simulate(t_end=0.5, dt_out=1e-3, inputs={"f": -10.0})
+    assert any("gap" in d for _, d in res.events)
+    t_free = 0.05                                   # falling towards the gap
+    t_contact = res.t[np.argmin(res["mass.s"])]     # deepest penetration: in contact
+    assert res.at("mass.s", t_free) > 0 > res.at("mass.s", t_contact)
+    A_free = model.linearize(res.at(t_free), inputs=["f"]).A
+    A_contact = model.linearize(res.at(t_contact), inputs=["f"]).A
+    np.testing.assert_allclose(A_free, [[0, 1], [0, 0]], atol=1e-12)
+    np.testing.assert_allclose(A_contact, [[0, 1], [-c / m, 0]], rtol=1e-12, atol=1e-12)
+
+
+@pytest.fixture(scope="module")
+def callisto_hover():
+    from vlvl.vehicles import Callisto
+    model = vl.compile(Callisto())
+    point = model.trim("hover", start={"body.r_0[3]": 10.0})
+    return model, point
+
+
+def test_callisto_hover_trim(callisto_hover):
+    model, point = callisto_hover
+    m0 = point["bus.mass.m"]
+    g = model.parameters()["world.g"]
+    assert abs(point.inputs["Thrust[3]"] - m0 * g) <= 1e-9 * m0 * g      # thrust = weight
+    assert abs(point["der(body.v_0[3])"]) < 1e-9
+    assert point.residual < 1e-8
+    assert abs(point["body.r_0[3]"] - 10.0) < 1e-12
+
+
+def test_callisto_linearization_against_finite_differences(callisto_hover):
+    model, point = callisto_hover
+    lin = model.linearize(point, inputs=["Thrust[1]"], outputs=["bus.kinematics.euler[2]"])
+    A_fd = fd_state_matrix(model, point)
+    assert np.max(np.abs(lin.A - A_fd)) <= 1e-6 * np.max(np.abs(lin.A))
+    # slosh: one lightly damped pair per tank and lateral axis; pitch channel: the notch (zero) pairs
+    osc = lin.poles()[lin.poles().imag > 1e-3]
+    assert len(osc) == 4
+    zeta = -osc.real / np.abs(osc)
+    assert np.all((zeta > 0) & (zeta < 0.01))
+    zeros = lin.zeros("Thrust[1]", "bus.kinematics.euler[2]")
+    zosc = zeros[zeros.imag > 1e-3]
+    assert len(zosc) == 2           # the yaw pairs are invisible from pitch; two notch pairs remain
+    for z in zosc:                  # each zero pair lies next to a slosh pole pair
+        assert np.min(np.abs(np.abs(osc) - abs(z)) / abs(z)) < 0.05

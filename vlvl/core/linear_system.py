@@ -66,8 +66,13 @@ class LinearSystem:
             return names.index(key)
         raise VlvlError(f"'{key}' is not an {what} of this linear system; {what}s: {', '.join(names)}")
 
-    def zeros(self, inp=0, out=0) -> np.ndarray:
-        """Transmission zeros of the channel ``inp`` -> ``out`` (finite roots of its numerator)."""
+    def zeros(self, inp=0, out=0, minimal: bool = True) -> np.ndarray:
+        """Zeros of the channel ``inp`` -> ``out`` (finite roots of its numerator).
+
+        With ``minimal=True`` (default) the decoupling zeros, i.e. the modes that the channel
+        does not see (a zero equal to a pole within 1e-7 relative, e.g. the yaw slosh pair seen from a
+        pitch channel), are cancelled one for one with their poles, as in a minimal realization.
+        """
         import scipy.linalg as sla
         i, o = self._io(inp, out)
         n = self.nx
@@ -76,7 +81,19 @@ class LinearSystem:
         N[:n, :n] = np.eye(n)
         ev = sla.eigvals(M, N)
         ev = ev[np.isfinite(ev)]
-        return ev[np.abs(ev) < 1e12]
+        ev = ev[np.abs(ev) < 1e12]
+        if not minimal:
+            return ev
+        poles = list(self.poles())
+        keep = []
+        for z in ev:
+            d = [abs(z - p) for p in poles]
+            k = int(np.argmin(d)) if d else -1
+            if k >= 0 and d[k] <= 1e-7 * max(1.0, abs(z)):
+                poles.pop(k)
+            else:
+                keep.append(z)
+        return np.array(keep, dtype=complex)
 
     def frequency_response(self, omega, inp=0, out=0) -> np.ndarray:
         """Complex response ``C (j w I - A)^-1 B + D`` of one channel at the angular frequencies ``omega``."""

@@ -20,6 +20,7 @@ mode.
 """
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass, field
 
 import casadi as ca
@@ -92,24 +93,30 @@ def _dense(dm) -> np.ndarray:
     return np.asarray(ca.DM(dm).full(), dtype=float)
 
 
-def _functions(model):
-    """CasADi functions of the Jacobians of the residual and outputs w.r.t. w and u (cached on the model)."""
-    key = ("linearize", "functions")
+def _functions(model, rows=()):
+    """CasADi functions of the Jacobians of the residual w.r.t. w and u, and of the output rows
+    ``rows`` w.r.t. w and u (cached on the model per row set)."""
+    L = model.layout
+    args = [L.W, L.P, L.D, L.U, L.t]
+    names = ["w", "p", "d", "u", "t"]
+    key = ("linearize", "residual")
     fns = model._integrators.get(key)
     if fns is None:
-        L = model.layout
-        args = [L.W, L.P, L.D, L.U, L.t]
-        names = ["w", "p", "d", "u", "t"]
         res = model._res_expr
-        out = model.f_out(L.W, L.P, L.D, L.U, L.t)
-        fns = {
-            "Fw": ca.Function("lin_Fw", args, [ca.jacobian(res, L.W)], names, ["J"]),
-            "Fu": ca.Function("lin_Fu", args, [ca.jacobian(res, L.U)], names, ["J"]),
-            "Hw": ca.Function("lin_Hw", args, [ca.jacobian(out, L.W)], names, ["J"]),
-            "Hu": ca.Function("lin_Hu", args, [ca.jacobian(out, L.U)], names, ["J"]),
-        }
+        fns = {"Fw": ca.Function("lin_Fw", args, [ca.jacobian(res, L.W)], names, ["J"]),
+               "Fu": ca.Function("lin_Fu", args, [ca.jacobian(res, L.U)], names, ["J"])}
         model._integrators[key] = fns
-    return fns
+    rows = tuple(int(r) for r in rows)
+    hkey = ("linearize", "outputs", rows)
+    hf = model._integrators.get(hkey)
+    if hf is None:
+        out = model.f_out(L.W, L.P, L.D, L.U, L.t)
+        sel = out[list(rows)] if rows else ca.SX(0, 1)
+        hf = {"y": ca.Function("lin_y", args, [sel], names, ["y"]),
+              "Hw": ca.Function("lin_Hw", args, [ca.jacobian(sel, L.W)], names, ["J"]),
+              "Hu": ca.Function("lin_Hu", args, [ca.jacobian(sel, L.U)], names, ["J"])}
+        model._integrators[hkey] = hf
+    return {**fns, **hf}
 
 
 def _input_columns(model, names):
@@ -348,7 +355,7 @@ def linearize(model, at=None, *, inputs=None, outputs=None, **point_kw):
     if outputs is None:
         outputs = model.outputs() or [model.reduced.unknowns[j].name for j in states]
     yrows, ynames = _output_rows(model, list(outputs))
-    fns = _functions(model)
+    fns = _functions(model, yrows)
     args = (point.w, point.p, point.d, point.u, point.t)
     Fw = _dense(fns["Fw"](*args))
     Fu = _dense(fns["Fu"](*args))[:, ucols] if ucols else np.zeros((Fw.shape[0], 0))
@@ -379,8 +386,8 @@ def linearize(model, at=None, *, inputs=None, outputs=None, **point_kw):
         return A_, B_
 
     A, B = rows_of(xdot_idx, dzdx, dzdu)
-    Hw = _dense(fns["Hw"](*args))[yrows]
-    Hu = _dense(fns["Hu"](*args))[yrows][:, ucols] if ucols else np.zeros((len(yrows), 0))
+    Hw = _dense(fns["Hw"](*args))
+    Hu = _dense(fns["Hu"](*args))[:, ucols] if ucols else np.zeros((len(yrows), 0))
     C = Hw[:, states] + Hw[:, algs] @ dzdx
     D = Hu + Hw[:, algs] @ dzdu
     snames = [model.reduced.unknowns[j].name for j in states]
@@ -422,8 +429,11 @@ def trim(model, free, targets=None, *, inputs=None, params=None, start=None, at=
 
     Parameters
     ----------
-    free : list of str
-        State names and/or Real input names (vector names expand to elements) to be solved.
+    free : list of str, or str
+        State names and/or Real input names to be solved (vector names expand to elements; ``*``
+        matches any characters, brackets are literal). A string names a trim preset of the model's
+        root component (``trim_presets()``, e.g. ``"hover"`` on every
+        :class:`~vlvl.vehicles.GenericVehicle`); ``targets``, ``inputs``, ``start`` given here add to it.
     targets : dict, optional
         Name -> value for any recorded variable, e.g. ``{"der(body.v_0[3])": 0.0}`` (hover: no vertical
         acceleration) or ``{"bus.kinematics.euler[2]": 0.1}``.
@@ -443,6 +453,17 @@ def trim(model, free, targets=None, *, inputs=None, params=None, start=None, at=
         Unknown names, more or fewer conditions than free variables (naming them), or a singular
         problem (naming the targets and free variables in the singular direction).
     """
+    if isinstance(free, str):
+        presets = getattr(model, "_trim_presets", {}) or {}
+        if free not in presets:
+            raise LinearizationError(f"trim: '{free}' is not a trim preset of {model.name}; presets: "
+                                     f"{', '.join(presets) or '(none)'} (or pass free=[names])")
+        spec = dict(presets[free])
+        spec.pop("description", None)
+        free = list(spec.pop("free"))
+        targets = {**spec.pop("targets", {}), **dict(targets or {})}
+        inputs = {**spec.pop("inputs", {}), **dict(inputs or {})}
+        start = {**spec.pop("start", {}), **dict(start or {})}
     targets = dict(targets or {})
     base = operating_point(model, at, t=t, inputs=inputs, params=params, start=start) if at is None or \
         not isinstance(at, OperatingPoint) else at
@@ -454,7 +475,10 @@ def trim(model, free, targets=None, *, inputs=None, params=None, start=None, at=
 
     free_states, free_inputs = [], []
     for name in free:
-        hits = _expand_name(name, list(name_index) + list(real_inputs))
+        hits = _expand_name(name, [red.unknowns[j].name for j in states] + list(real_inputs)) if "*" in name \
+            else _expand_name(name, list(name_index) + list(real_inputs))
+        if not hits and "*" in name:
+            continue
         if not hits:
             raise LinearizationError(f"trim: free variable '{name}' is neither a state nor a Real input of "
                                      f"{model.name}; states: {', '.join(red.unknowns[j].name for j in states)}; "
@@ -500,7 +524,7 @@ def trim(model, free, targets=None, *, inputs=None, params=None, start=None, at=
             f"{', '.join(red.unknowns[k].name + ' = 0' for k in steady) or 'none'}): "
             + (f"{extra} more condition(s) than free variables; free more variables or drop targets"
                if extra > 0 else f"{-extra} free variable(s) without a condition; add targets"))
-    fns = _functions(model)
+    fns = _functions(model, trows)
     w = base.w.copy()
     u = base.u.copy()
     p, d, tt = base.p, base.d, base.t
@@ -509,12 +533,12 @@ def trim(model, free, targets=None, *, inputs=None, params=None, start=None, at=
 
     def system(w, u):
         F = np.asarray(model.f_res(w, p, d, u, tt)).ravel()
-        y = np.asarray(model.f_out(w, p, d, u, tt)).ravel()
-        G = np.concatenate([F, w[held] - x_held, y[trows] - tvals, w[steady]])
+        y = np.asarray(fns["y"](w, p, d, u, tt)).ravel()
+        G = np.concatenate([F, w[held] - x_held, y - tvals, w[steady]])
         Fw = _dense(fns["Fw"](w, p, d, u, tt))
         Fu = _dense(fns["Fu"](w, p, d, u, tt))[:, ucols]
-        Hw = _dense(fns["Hw"](w, p, d, u, tt))[trows]
-        Hu = _dense(fns["Hu"](w, p, d, u, tt))[trows][:, ucols]
+        Hw = _dense(fns["Hw"](w, p, d, u, tt)).reshape(len(trows), len(w))
+        Hu = _dense(fns["Hu"](w, p, d, u, tt)).reshape(len(trows), len(u))[:, ucols]
         Iw = np.eye(len(w))
         Jw = np.vstack([Fw, Iw[held], Hw, Iw[steady]])
         Ju = np.vstack([Fu, np.zeros((len(held), len(ucols))), Hu, np.zeros((len(steady), len(ucols)))])
@@ -533,12 +557,12 @@ def trim(model, free, targets=None, *, inputs=None, params=None, start=None, at=
         Js = J * cs
         rs = np.max(np.abs(Js), axis=1)
         rs = np.where(rs > 0, rs, 1.0)
+        M = Js / rs[:, None]
         if np.max(np.abs(G) / rs) < tol:
             break
-        M = Js / rs[:, None]
-        if np.linalg.cond(M) > 1e14:
-            raise LinearizationError("trim: the problem is singular: " + _trim_singular(M, labels, unk_labels))
-        step = np.linalg.solve(M, -G / rs) * cs
+        # minimum-norm step: a direction that is singular at the guess only (a pendulum angle before the
+        # thrust is known) is left alone until the other unknowns make it regular
+        step = np.linalg.lstsq(M, -G / rs, rcond=1e-13)[0] * cs
         lam = 1.0
         base_norm = np.linalg.norm(G / rs)
         for _ in range(30):
@@ -546,7 +570,7 @@ def trim(model, free, targets=None, *, inputs=None, params=None, start=None, at=
             u_t = u.copy()
             u_t[ucols] += lam * step[len(w):]
             G_t = np.concatenate([np.asarray(model.f_res(w_t, p, d, u_t, tt)).ravel(), w_t[held] - x_held,
-                                  np.asarray(model.f_out(w_t, p, d, u_t, tt)).ravel()[trows] - tvals,
+                                  np.asarray(fns["y"](w_t, p, d, u_t, tt)).ravel() - tvals,
                                   w_t[steady]])
             if np.all(np.isfinite(G_t)) and np.linalg.norm(G_t / rs) <= (1 - 1e-4 * lam) * base_norm:
                 break
@@ -555,6 +579,9 @@ def trim(model, free, targets=None, *, inputs=None, params=None, start=None, at=
     else:
         raise LinearizationError(f"trim: Newton did not converge in {max_iter} iterations (largest scaled "
                                  f"residual {np.max(np.abs(G) / rs):.3g} in {labels[int(np.argmax(np.abs(G) / rs))]})")
+    if np.linalg.cond(M) > 1e13:
+        raise LinearizationError("trim: the problem is singular at the solution: " +
+                                 _trim_singular(M, labels, unk_labels))
     inputs_out = dict(base.inputs)
     for n, c in zip(free_inputs, ucols):
         inputs_out[n] = float(u[c])
@@ -568,8 +595,13 @@ def _names(red, idx):
 
 
 def _expand_name(name, names):
+    """Exact name, a vector name (its elements), or a pattern where ``*`` matches anything
+    (brackets are literal: ``tanksAssembly.tank[*].pendulum1.*.phi_*``)."""
     if name in names:
         return [name]
+    if "*" in name:
+        rx = re.compile("^" + ".*".join(re.escape(part) for part in name.split("*")) + "$")
+        return [n for n in names if rx.match(n)]
     return [n for n in names if n.startswith(name + "[")]
 
 

@@ -130,6 +130,8 @@ class Model:
         self.build_counts = {"integrators": 0, "dae_functions": 0, "zsolvers": 0}
         self._codegen = codegen
         self._component_classes = dict(flat.components)
+        presets = getattr(component, "trim_presets", None)
+        self._trim_presets = dict(presets()) if callable(presets) else {}
         self._build_functions(input_expr, all_names, discrete_order)
         self.default_dummies = self._default_selection()
         return self
@@ -547,9 +549,13 @@ class Model:
 
     def trim(self, free, targets=None, **kw):
         """Equilibrium or steady operating point by Newton on the reduced DAE; see
-        :func:`vlvl.core.linearize.trim`."""
+        :func:`vlvl.core.linearize.trim`. ``free`` may name a preset (:meth:`trim_presets`)."""
         from .linearize import trim
         return trim(self, free, targets, **kw)
+
+    def trim_presets(self) -> dict:
+        """Named trim problems of the root component (name -> dict of free, targets, description)."""
+        return {k: dict(v) for k, v in self._trim_presets.items()}
 
     def linearize(self, at=None, *, inputs=None, outputs=None, **kw):
         """Exact (A, B, C, D) at an operating point by automatic differentiation; see

@@ -219,6 +219,17 @@ class GenericVehicle(Component):
         self.connect(self.tanksAssembly.bus.r_CM_liq, mp.r_CM_2)
         self.connect(self.liquidInertia.y, mp.I_2)
 
+    def trim_presets(self) -> dict:
+        """Named trim problems for :meth:`vlvl.Model.trim` (``model.trim("hover")``).
+
+        ``hover``: at rest at the start position and attitude; the axial thrust ``Thrust[3]`` and
+        every slosh pendulum angle are solved so that the vertical acceleration is zero and the
+        pendula are at rest (``der(w) = 0``) in the resulting acceleration field.
+        """
+        return {"hover": {"free": ["Thrust[3]", "tanksAssembly.*.phi_*"],
+                          "targets": {"der(body.v_0[3])": 0.0},
+                          "description": "at rest, thrust = weight, slosh pendula at rest"}}
+
     def connect_tank_flows(self):
         """Feed the tanks assembly's mass-flow port: ``thrust`` (``massFlow="thrust"``) gets the thrust
         magnitude ``|Thrust|``; ``mdot`` (``massFlow="input"``) becomes the top-level input ``mdot``

@@ -252,6 +252,8 @@ _EPILOG = """commands:
   info MODEL           print a model's summary: states, events, parameters, inputs, outputs
   export-fmu MODEL OUT.fmu
                        export a named model as an FMU
+  campaign SCENARIO --runs N --seed S [--workers K] [--scheduler ADDR]
+                       Monte-Carlo campaign on Dask; table, summary and plots
 
 exit codes: 0 success, 1 model or simulation error, 2 usage error (unknown name, bad argument)"""
 
@@ -291,6 +293,9 @@ def build_parser() -> argparse.ArgumentParser:
     e.add_argument("--kind", choices=["cs", "me"], default="cs",
                    help="co-simulation (cs, default) or model exchange (me)")
     e.set_defaults(func=_cmd_export_fmu)
+
+    from . import campaign_cmd
+    campaign_cmd.add_parser(sub)
     return p
 
 

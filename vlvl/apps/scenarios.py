@@ -45,6 +45,11 @@ class Scenario:
         One PNG per entry; signals are recorded names.
     shade : str, optional
         A Boolean signal whose true intervals are shaded in every plot (e.g. suppressSloshing).
+    campaign : dict, optional
+        Default Monte-Carlo definition for ``vlvl campaign NAME`` (:mod:`vlvl.campaign`): keys
+        ``dispersions`` (path -> law text, e.g. ``"normal(2600, 26)"``), ``metrics`` (name ->
+        ``"OP:signal"``) and ``criteria`` (metric -> ``(op, value)``); plain data, so the scenario
+        module needs no import of the campaign package.
     """
 
     name: str
@@ -56,6 +61,7 @@ class Scenario:
     params: dict = field(default_factory=dict)
     plots: list = field(default_factory=list)
     shade: str | None = None
+    campaign: dict = field(default_factory=dict)
 
 
 class UnknownNameError(VlvlError):

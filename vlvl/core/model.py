@@ -8,6 +8,7 @@ built on first use for a given state selection and cached.
 """
 from __future__ import annotations
 
+import pickle
 from collections import namedtuple
 from dataclasses import dataclass, field
 
@@ -83,6 +84,16 @@ class SymbolLayout:
     @property
     def nd(self):
         return len(self.dv) + len(self.r) + len(self.c)
+
+
+def _unpickle_model(payload: bytes):
+    model = object.__new__(Model)
+    with ca.global_unpickle_context():
+        state = pickle.loads(payload)
+    model.__dict__.update(state)
+    model._integrators = {}
+    model._zsolvers = {}
+    return model
 
 
 def dm_to_numpy(dm) -> np.ndarray:
@@ -479,6 +490,16 @@ class Model:
 
     def warnings(self) -> list[str]:
         return list(self._warnings)
+
+    # ------------------------------------------------------------ pickling
+    def __reduce__(self):
+        """Pickle support (multiprocessing, Dask workers): the symbolic and numeric CasADi objects are
+        serialized with CasADi's pickle context; built integrators and solvers are caches and are
+        rebuilt on first use where the model is unpickled."""
+        state = {k: v for k, v in self.__dict__.items() if k not in ("_integrators", "_zsolvers")}
+        with ca.global_pickle_context():
+            payload = pickle.dumps(state, protocol=pickle.HIGHEST_PROTOCOL)
+        return _unpickle_model, (payload,)
 
     def __repr__(self):
         return f"<vlvl.Model {self.name}: {len(self.states())} states, {len(self.reduced.equations)} equations>"

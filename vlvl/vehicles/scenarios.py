@@ -182,6 +182,26 @@ def _slosh_plots():
     return plots
 
 
+#: Default dispersions of ``vlvl campaign callisto-slosh`` (assumed 1-sigma values, not CALLISTO data):
+#: dry mass and its centre of mass, ascent thrust, controller gain, cut-off time.
+_SLOSH_CAMPAIGN = {
+    "dispersions": {
+        "vehicle.dryBody.m": "normal(2600, 26)",
+        "vehicle.dryBody.r_CM[3]": "normal(4.0, 0.05)",
+        "controller.T_ascent": "tnormal(40000, 400, 38800, 41200)",
+        "controller.kp": "uniform(3.2, 4.8)",
+        "controller.t_cutoff": "uniform(29.0, 31.0)",
+    },
+    "metrics": {
+        "max_slosh_norm": "maxabs:vehicle.tanksAssembly.bus.theta1_norm",
+        "max_tilt": "maxabs:vehicle.bus.kinematics.euler[2]",
+        "apogee": "max:vehicle.bus.kinematics.r_0[3]",
+        "final_mass": "final:vehicle.bus.mass.m",
+    },
+    "criteria": {"max_slosh_norm": ("<", 1.0)},
+}
+
+
 def _callisto_slosh() -> Scenario:
     return Scenario(
         name="callisto-slosh",
@@ -192,6 +212,7 @@ def _callisto_slosh() -> Scenario:
         dt_out=0.02,
         plots=_slosh_plots(),
         shade="controller.suppressSloshing",
+        campaign=_SLOSH_CAMPAIGN,
     )
 
 

@@ -254,6 +254,8 @@ _EPILOG = """commands:
                        export a named model as an FMU
   linearize MODEL --out LIN.mat [--trim PRESET]
                        trim and linearize a model; A, B, C, D for MATLAB
+  campaign SCENARIO --runs N --seed S [--workers K] [--scheduler ADDR]
+                       Monte-Carlo campaign on Dask; table, summary and plots
 
 exit codes: 0 success, 1 model or simulation error, 2 usage error (unknown name, bad argument)"""
 
@@ -297,6 +299,8 @@ def build_parser() -> argparse.ArgumentParser:
     from . import linearize_cmd
     lz = linearize_cmd.add_parser(sub)
     lz.set_defaults(func=lambda args, reg: linearize_cmd.run(args, reg, _compile))
+    from . import campaign_cmd
+    campaign_cmd.add_parser(sub)
     return p
 
 

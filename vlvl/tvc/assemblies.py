@@ -329,7 +329,8 @@ class EmaTestBench(Component):
 
     Every parameter comes from an :class:`~vlvl.tvc.parameters.EmaBenchParameters` (public Vega P80
     values and documented assumptions): the motor, MPT and PDE variants get the bench values of
-    the parameters they declare, the controller gets :func:`bench_gains`.
+    the parameters they declare, the controller gets :func:`bench_gains` for the rotating inertia
+    of the chosen variants (rotor, plus the screw when the MPT models it).
 
     Ports
     -----
@@ -342,7 +343,7 @@ class EmaTestBench(Component):
     motor, mpt, pde : variant classes or instances (defaults MotorL1, MptFunctional, PdeL1). A class
         is instantiated with the bench values of the parameters it declares.
     forceFeedback : bool
-        Switch the force feedback on (band-pass centred on the structural mode).
+        Switch the force feedback on (band-pass centred ``w_f_ratio`` times above the structural mode).
     data : EmaBenchParameters
     """
 
@@ -356,13 +357,14 @@ class EmaTestBench(Component):
         self.data = d
         values = {"J": d.J_rotor, "K_t": d.K_t, "p": d.p, "J_screw": d.J_screw, "m_nut": d.m_nut,
                   "F_p": d.F_p, "c_ns": d.c_ns, "d_ns": d.d_ns, "F_cl": d.F_cl, "F_st": d.F_st,
-                  "d_st": d.d_st, "v_ref": d.v_ref, "k_e": d.c_ns, "d_e": d.d_ns, "x0": d.x0,
+                  "d_st": d.d_st, "v_ref": d.v_ref, "k_e": d.c_ns / 2, "d_e": d.d_ns, "x0": d.x0,
                   "w_i": d.w_i, "xi_i": d.xi_i}
         motor, mpt, pde = (_build(v, values) for v in (motor, mpt, pde))
-        gains = bench_gains(d)
+        J_m = d.J_rotor + (d.J_screw if "J_screw" in _collect(type(mpt), Parameter) else 0.0)
+        gains = bench_gains(d, J_m=J_m)
         ff = {}
         if forceFeedback:
-            ff = {"K_F": d.K_F, "w_f": structural_mode_frequency(d), "zeta_f": d.zeta_f}
+            ff = {"K_F": d.K_F, "w_f": d.w_f_ratio * structural_mode_frequency(d), "zeta_f": d.zeta_f}
         controller = EmaController(forceFeedback=bool(forceFeedback), **gains.as_params(), **ff)
         compliance = StructuralCompliance(c=d.c_struct, d=d.d_struct)
         self.drive = EmaDrive(motor=motor, mpt=mpt, pde=pde, controller=controller, compliance=compliance)

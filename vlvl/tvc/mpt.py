@@ -9,7 +9,7 @@ variant            physics
 ``MptAdvanced``    as basic, with Stribeck friction Eq. 6 and exact stick/slip
                    (:class:`StribeckFriction`, MSL friction state machine
                    :func:`vlvl.mechanics.translational.friction_logic`) and a backlash with
-                   preload Eqs. 7-8 (:class:`vlvl.mechanics.translational.PreloadedBacklash`)
+                   preload Eqs. 7-8 (:class:`vlvl.tvc.backlash.BacklashPreload`)
 =================  ==========================================================================
 
 Structure of the basic and advanced models (all translational positions along the actuator axis)::
@@ -36,6 +36,7 @@ from ..mechanics import rotational as rot
 from ..mechanics.translational import Damper, Mass, PreloadedBacklash, SpringDamper
 from ..mechanics.translational.compliant import PartialCompliantWithRelativeStates
 from ..mechanics.translational.friction import FORWARD, _FrictionStates, friction_logic
+from .backlash import BacklashPreload
 from .interfaces import MptContract
 
 INIT_TYPES = ("rest", "none")
@@ -244,10 +245,12 @@ class MptBasic(_MptCompliant):
 class MptAdvanced(_MptCompliant):
     """Advanced roller screw (paper §5.2.3): Stribeck friction with stick/slip, backlash with preload.
 
-    Friction Eq. 6 with exact stick/slip (:class:`StribeckFriction`); nut-screw link Eqs. 7-8
-    (:class:`~vlvl.mechanics.translational.PreloadedBacklash`: two springs of stiffness ``k_e``
-    preloaded over the backlash ``x0``: ``2 k_e x_r`` for ``|x_r| <= x0``, ``k_e (x_r +- x0)``
-    beyond; damping ``d_e v_e`` outside the zone only, never larger than the elastic force).
+    Friction Eq. 6 with exact stick/slip (:class:`StribeckFriction`); nut-screw link Eqs. 7-8:
+    by default as printed in the paper (:class:`~vlvl.tvc.backlash.BacklashPreload`: ``2 k_e x_r``
+    inside ``|x_r| <= x0``, ``k_e (x_r -+ x0)`` beyond, so the force drops at the zone edge), or with
+    ``backlashLaw="continuous"`` the two-preloaded-springs form
+    (:class:`~vlvl.mechanics.translational.PreloadedBacklash`, ``k_e (x_r +- x0)`` beyond); damping
+    ``d_e v_e`` outside the zone only, never larger than the elastic force.
 
     Ports
     -----
@@ -261,6 +264,7 @@ class MptAdvanced(_MptCompliant):
         Friction, see :class:`StribeckFriction`.
     k_e : N/m
         Stiffness of each preloaded spring. d_e : N.s/m damping. x0 : m backlash.
+    backlashLaw : {"paper", "continuous"} (structural)
     Variables
     ---------
     As :class:`MptBasic`; ``friction.mode``/``friction.locked`` show stick/slip.
@@ -278,9 +282,20 @@ class MptAdvanced(_MptCompliant):
     k_e = Parameter(5.0e7, unit="N/m", min=0.0, description="Stiffness of each preloaded spring")
     d_e = Parameter(2.0e4, unit="N.s/m", min=0.0, description="Nut-screw damping (outside the backlash)")
     x0 = Parameter(1.0e-4, unit="m", min=0.0, description="Backlash (half width of the preload zone)")
+    backlashLaw = Parameter("paper", structural=True,  # noqa: N815
+                            description="'paper': Eqs. 7-8 as printed (BacklashPreload); 'continuous': "
+                                        "two preloaded springs (mechanics PreloadedBacklash)")
 
     def __init__(self, **kw):
         super().__init__(**kw)
         friction = StribeckFriction(F_cl=self.F_cl, F_p=self.F_p, F_st=self.F_st, d_st=self.d_st,
                                     v_ref=self.v_ref, peak=self.peak, v_small=self.v_small)
-        self.build(friction, PreloadedBacklash(c=self.k_e, d=self.d_e, s0=self.x0))
+        if self.backlashLaw == "paper":
+            link = BacklashPreload(c=self.k_e, d=self.d_e, s0=self.x0)
+        elif self.backlashLaw == "continuous":
+            link = PreloadedBacklash(c=self.k_e, d=self.d_e, s0=self.x0)
+        else:
+            from ..core.errors import ParameterError
+            raise ParameterError(f"{self._path_or_class('backlashLaw')} = {self.backlashLaw!r}; "
+                                 f"choose 'paper' or 'continuous'")
+        self.build(friction, link)

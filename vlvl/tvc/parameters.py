@@ -51,8 +51,9 @@ class EmaBenchParameters:
     d_struct: float = 1.0e4                   # N.s/m
     w_i: float = 2 * math.pi * 100.0          # rad/s, PDE L2 current loop
     xi_i: float = 0.7                         # 1
-    K_F: float = 1.0e-3                       # N.m/N, force feedback gain
-    zeta_f: float = 0.5                       # 1, force filter damping
+    K_F: float = 3.0e-3                       # N.m/N, force feedback gain
+    zeta_f: float = 1.0                       # 1, force filter damping
+    w_f_ratio: float = 4.0                    # 1, filter centre / structural mode frequency
     step: float = 0.010                       # m, stroke command of the bench (paper §8.2)
 
     @property
@@ -95,7 +96,9 @@ PROVENANCE = {
     "w_i": ("assumed", "rad/s", "PDE L2 current loop natural frequency (100 Hz)"),
     "xi_i": ("assumed", "1", "PDE L2 current loop damping"),
     "K_F": ("assumed", "N.m/N", "force feedback gain (tuned on the bench, Fig. 28)"),
-    "zeta_f": ("assumed", "1", "band-pass damping of the force filter, centred on the structural mode"),
+    "zeta_f": ("assumed", "1", "damping of the band-pass force filter (wide band)"),
+    "w_f_ratio": ("assumed", "1", "band-pass centre above the structural mode: in the mode band the filter "
+                                  "acts as a derivative of the force (damping), it rolls off above"),
     "step": ("paper", "m", "10 mm stroke step (paper §8.2)"),
 }
 

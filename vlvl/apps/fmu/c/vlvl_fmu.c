@@ -48,6 +48,12 @@ typedef struct {
     double *A, *B, *C, *J, *vec, *jnz, *M3, *vec3;
     int *piv3;
     int *piv;
+    /* kept LU of d res / d z for the simplified Newton of solve_z (refreshed when it contracts poorly) */
+    double *zLU;
+    int *zpiv;
+    void *zsp;              /* SpLU of zLU */
+    int zlu_ok;
+    long n_zlu, n_zit;
     double h;               /* CS: current internal step */
     int jac_kept;           /* CS: c->J holds a Jacobian from an earlier point (kept across doStep) */
     double M_h;             /* CS: step size of the factorized iteration matrix (0: none) */
@@ -150,6 +156,7 @@ static int lu_factor(int n, double *A, int *piv) {
         for (i = k + 1; i < n; i++) {
             double l = A[i + k * n] / A[k + k * n];
             A[i + k * n] = l;
+            if (l == 0.0) continue;      /* structurally sparse Jacobians: most rows need no update */
             for (j = k + 1; j < n; j++) A[i + j * n] -= l * A[k + j * n];
         }
     }
@@ -170,33 +177,90 @@ static void lu_solve(int n, const double *A, const int *piv, double *b) {
     }
 }
 
+/* The factors of lu_factor stored sparse: L by columns (strictly lower, unit diagonal), U by rows
+ * (strictly upper) and U's diagonal. The Jacobians of assembled models are block-triangular and
+ * sparse, and partial pivoting keeps their factors sparse (Callisto: 820 nonzeros of 20,449), so the
+ * many solves with a kept factorization cost O(nnz) instead of O(n^2). */
+typedef struct {
+    int n, cap;
+    int *lp, *li, *up, *ui;
+    double *lx, *ux, *ud;
+} SpLU;
+
+static int splu_build(Inst *c, SpLU *S, int n, const double *A);
+static void splu_solve(const SpLU *S, const int *piv, double *b) {
+    int i, k, q, n = S->n;
+    for (k = 0; k < n; k++)
+        if (piv[k] != k) { double tmp = b[k]; b[k] = b[piv[k]]; b[piv[k]] = tmp; }
+    for (k = 0; k < n; k++) {
+        double bk = b[k];
+        if (bk == 0.0) continue;
+        for (q = S->lp[k]; q < S->lp[k + 1]; q++) b[S->li[q]] -= S->lx[q] * bk;
+    }
+    for (i = n - 1; i >= 0; i--) {
+        double acc = b[i];
+        for (q = S->up[i]; q < S->up[i + 1]; q++) acc -= S->ux[q] * b[S->ui[q]];
+        b[i] = acc / S->ud[i];
+    }
+}
+
 /* ------------------------------------------------------------------ continuous evaluation */
-/* Newton on the implicit algebraic unknowns z for given x (z is the initial guess and the result). */
+/* Newton on the implicit algebraic unknowns z for given x (z is the initial guess and the result).
+ *
+ * Simplified Newton: the LU of d res / d z is kept across calls (steps, stages, right-hand sides) and
+ * refreshed only when the iteration contracts poorly (rate > 0.25) or diverges, as the stiff
+ * integrators do with their iteration matrix. The fixed point is res = 0 whatever LU is used, so a
+ * stale factorization (other point, other mode) costs iterations, never accuracy. A residual that
+ * already rounds to the converged point returns without any Jacobian. */
+static int zlu_refresh(Inst *c, const double *x, const double *z, double t) {
+#if NZ > 0
+    if (call_jacx(c, x, z, t, NULL, NULL, NULL, c->zLU)) return -1;
+    if (lu_factor(NZ, c->zLU, c->zpiv)) { c->zlu_ok = 0; return -1; }
+    if (splu_build(c, (SpLU *)c->zsp, NZ, c->zLU)) { c->zlu_ok = 0; return -1; }
+    c->zlu_ok = 1;
+    c->n_zlu++;
+#else
+    (void)c; (void)x; (void)z; (void)t;
+#endif
+    return 0;
+}
+
 static int solve_z(Inst *c, const double *x, double *z, double t) {
 #if NZ > 0
-    int it, i;
+    int it, i, fresh = 0, refreshes = 0;  /* fresh: the LU was computed at this point in this iteration */
     double R[NZ];
-    double *Rz = c->C;
-    int *piv = c->piv;
-    double nr_prev = INFINITY, nd = INFINITY;
-    for (it = 0; it < 60; it++) {
+    double nr_prev = INFINITY, nd_prev = INFINITY, nd = INFINITY;
+    for (it = 0; it < 80; it++) {
         double nr = 0.0;
         nd = 0.0;
+        c->n_zit++;
         if (call6(c, F_RES, x, z, t, R, NULL, NULL, NULL)) return -1;
         for (i = 0; i < NZ; i++) nr = fmax(nr, fabs(R[i]));
         if (!isfinite(nr)) return -1;
-        if (call_jacx(c, x, z, t, NULL, NULL, NULL, Rz)) return -1;
-        if (lu_factor(NZ, Rz, piv)) return -1;
-        for (i = 0; i < NZ; i++) R[i] = -R[i];
-        lu_solve(NZ, Rz, piv, R);
-        for (i = 0; i < NZ; i++) {
-            z[i] += R[i];
-            nd = fmax(nd, fabs(R[i]) / (1.0 + fabs(z[i])));
+        if (!c->zlu_ok) {
+            if (zlu_refresh(c, x, z, t)) return -1;
+            fresh = 1;
+            refreshes++;
         }
+        for (i = 0; i < NZ; i++) R[i] = -R[i];
+        splu_solve((const SpLU *)c->zsp, c->zpiv, R);
+        for (i = 0; i < NZ; i++) nd = fmax(nd, fabs(R[i]) / (1.0 + fabs(z[i])));
+        if (!isfinite(nd)) { c->zlu_ok = 0; if (refreshes > 2) return -1; continue; }
+        /* a stale factorization that does not contract (or diverges): refactorize at this point and
+         * redo the step */
+        if (!fresh && it > 0 && nd > 0.25 * nd_prev && nd > 1e-12) {
+            c->zlu_ok = 0;
+            if (refreshes > 2) return -1;
+            nd_prev = INFINITY;
+            continue;
+        }
+        for (i = 0; i < NZ; i++) z[i] += R[i];
         if (nd <= 1e-12 || (nr <= 1e-14 && nd <= 1e-9)) return 0;
         /* rounding floor: the residual no longer decreases and the step is already tiny */
         if (nd <= 1e-9 && nr >= 0.5 * nr_prev) return 0;
         nr_prev = nr;
+        nd_prev = nd;
+        fresh = 0;
     }
     return nd <= 1e-8 ? 0 : -1;
 #else
@@ -332,6 +396,7 @@ static fmi2Status event_iteration_(Inst *c, const double *forced, int init, int 
         int reinit = 0, fired = 0;
         c->dirty = 1;
         if (compute(c) == fmi2Error) return fmi2Error;
+        c->zlu_ok = 0;          /* the mode may change: the next solve_z refactorizes */
         if (call5(c, F_EVENT, c->w, c->d, c->t, dv_new, cond, fire, wnew))
             return ERR(c, "t = %.17g: event update failed", c->t);
         if (!init) {
@@ -464,7 +529,7 @@ static void set_defaults(Inst *c) {
     for (i = 0; i < NDV; i++) c->d[i] = vlvl_dv_start[i];
     c->t = 0.0; c->t_start = 0.0; c->t_stop = 0.0; c->stop_defined = 0;
     c->tol = VLVL_DEFAULT_TOL; c->tol_defined = 0;
-    c->dirty = 1; c->y_dirty = 1; c->h = 0.0; c->jac_kept = 0; c->M_h = 0.0; c->p_changed = 0; c->u_changed = 0;
+    c->dirty = 1; c->y_dirty = 1; c->h = 0.0; c->jac_kept = 0; c->zlu_ok = 0; c->n_zlu = 0; c->n_zit = 0; c->M_h = 0.0; c->p_changed = 0; c->u_changed = 0;
     c->next_event_defined = 0;
     c->n_events = c->n_steps = c->n_rejected = c->n_newton_fail = c->n_rhs = c->n_jac = 0;
     c->state = ST_INSTANTIATED;
@@ -1075,6 +1140,54 @@ static void *zalloc(Inst *c, size_t n, size_t sz) {
     return c->cb.allocateMemory(n ? n : 1, sz);
 }
 
+/* compress the dense factors of lu_factor into S (arrays grown with the importer's allocator) */
+static int splu_build(Inst *c, SpLU *S, int n, const double *A) {
+    int i, j, nl = 0, nu = 0, need;
+    for (j = 0; j < n; j++)
+        for (i = 0; i < n; i++) {
+            if (A[i + j * n] == 0.0) continue;
+            if (i > j) nl++;
+            else if (i < j) nu++;
+        }
+    need = nl > nu ? nl : nu;
+    if (!S->lp) {
+        S->lp = (int *)zalloc(c, (size_t)(n + 1), sizeof(int));
+        S->up = (int *)zalloc(c, (size_t)(n + 1), sizeof(int));
+        S->ud = (double *)zalloc(c, (size_t)MAX1(n), sizeof(double));
+        if (!S->lp || !S->up || !S->ud) return -1;
+    }
+    if (need > S->cap) {
+        fmi2CallbackFreeMemory fr = c->cb.freeMemory;
+        if (S->li) fr(S->li);
+        if (S->lx) fr(S->lx);
+        if (S->ui) fr(S->ui);
+        if (S->ux) fr(S->ux);
+        S->cap = need + n;
+        S->li = (int *)zalloc(c, (size_t)S->cap, sizeof(int));
+        S->lx = (double *)zalloc(c, (size_t)S->cap, sizeof(double));
+        S->ui = (int *)zalloc(c, (size_t)S->cap, sizeof(int));
+        S->ux = (double *)zalloc(c, (size_t)S->cap, sizeof(double));
+        if (!S->li || !S->lx || !S->ui || !S->ux) { S->cap = 0; return -1; }
+    }
+    S->n = n;
+    nl = 0;
+    for (j = 0; j < n; j++) {            /* L by columns */
+        S->lp[j] = nl;
+        for (i = j + 1; i < n; i++)
+            if (A[i + j * n] != 0.0) { S->li[nl] = i; S->lx[nl] = A[i + j * n]; nl++; }
+    }
+    S->lp[n] = nl;
+    nu = 0;
+    for (i = 0; i < n; i++) {            /* U by rows */
+        S->up[i] = nu;
+        S->ud[i] = A[i + i * n];
+        for (j = i + 1; j < n; j++)
+            if (A[i + j * n] != 0.0) { S->ui[nu] = j; S->ux[nu] = A[i + j * n]; nu++; }
+    }
+    S->up[n] = nu;
+    return 0;
+}
+
 static void free_instance(Inst *c) {
     fmi2CallbackFreeMemory fr;
     if (!c) return;
@@ -1086,6 +1199,19 @@ static void free_instance(Inst *c) {
     if (c->A) fr(c->A);
     if (c->B) fr(c->B);
     if (c->C) fr(c->C);
+    if (c->zLU) fr(c->zLU);
+    if (c->zpiv) fr(c->zpiv);
+    if (c->zsp) {
+        SpLU *S = (SpLU *)c->zsp;
+        if (S->lp) fr(S->lp);
+        if (S->up) fr(S->up);
+        if (S->ud) fr(S->ud);
+        if (S->li) fr(S->li);
+        if (S->lx) fr(S->lx);
+        if (S->ui) fr(S->ui);
+        if (S->ux) fr(S->ux);
+        fr(S);
+    }
     if (c->J) fr(c->J);
     if (c->M3) fr(c->M3);
     if (c->vec3) fr(c->vec3);
@@ -1162,10 +1288,13 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
     c->piv3 = (int *)zalloc(c, (size_t)(NX), sizeof(int));
     c->B = (double *)zalloc(c, (size_t)(2 * MAX1(NX * NZ)), sizeof(double));
     c->C = (double *)zalloc(c, (size_t)(NZ * NZ), sizeof(double));
+    c->zLU = (double *)zalloc(c, (size_t)(MAX1(NZ * NZ)), sizeof(double));
+    c->zpiv = (int *)zalloc(c, (size_t)(MAX1(NZ)), sizeof(int));
+    c->zsp = zalloc(c, 1, sizeof(SpLU));
     c->vec = (double *)zalloc(c, (size_t)(NW), sizeof(double));
     c->piv = (int *)zalloc(c, (size_t)(MAX1(NZ) + MAX1(NX)), sizeof(int));
     c->jnz = (double *)zalloc(c, (size_t)(jacx_nnz(0) + jacx_nnz(1) + jacx_nnz(2) + jacx_nnz(3)), sizeof(double));
-    if (!c->name || !c->arg || !c->res || !c->iw || !c->rw || !c->A || !c->B || !c->C || !c->J || !c->vec || !c->piv || !c->jnz || !c->M3 || !c->vec3 || !c->piv3) {
+    if (!c->name || !c->arg || !c->res || !c->iw || !c->rw || !c->A || !c->B || !c->C || !c->J || !c->vec || !c->piv || !c->jnz || !c->M3 || !c->vec3 || !c->piv3 || !c->zLU || !c->zpiv || !c->zsp) {
         free_instance(c);
         return NULL;
     }
@@ -1217,8 +1346,8 @@ fmi2Status fmi2Terminate(fmi2Component comp) {
     Inst *c = (Inst *)comp;
     if (!c) return fmi2Error;
     logmsg(c, fmi2OK, "logAll", "fmi2Terminate at t = %.17g: %ld events, %ld steps, %ld rejected "
-           "(%ld by Newton), %ld right-hand sides, %ld Jacobians", c->t, c->n_events, c->n_steps, c->n_rejected,
-           c->n_newton_fail, c->n_rhs, c->n_jac);
+           "(%ld by Newton), %ld right-hand sides, %ld Jacobians, %ld factorizations of d res/dz, %ld Newton iterations on z", c->t,
+           c->n_events, c->n_steps, c->n_rejected, c->n_newton_fail, c->n_rhs, c->n_jac, c->n_zlu, c->n_zit);
     c->state = ST_TERMINATED;
     return fmi2OK;
 }

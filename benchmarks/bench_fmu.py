@@ -15,9 +15,14 @@ maximum magnitude.
 
 Usage::
 
-    python benchmarks/bench_fmu.py                      # bouncing-mass, oscillator, chain of 20
+    python benchmarks/bench_fmu.py                      # bouncing-mass, oscillator, chain of 20, callisto
     python benchmarks/bench_fmu.py --n 50 --repeat 5 --tol 1e-7
-    python benchmarks/bench_fmu.py --models oscillator
+    python benchmarks/bench_fmu.py --models oscillator,callisto
+
+``callisto``: the CALLISTO vehicle (free 6-DOF body, LOX and LH2 tanks with one slosh pendulum each,
+drained by the thrust; 23 states, 143 implicit algebraic unknowns in the FMU) for 5 s under constant
+inputs (thrust 40 kN with a small lateral component), the case whose CS FMU was 34-72x slower than
+simulate before the kept, sparse factorization of the algebraic Newton (goal: ratio <= 1).
 """
 from __future__ import annotations
 
@@ -36,18 +41,40 @@ for p in (ROOT, os.path.join(ROOT, "examples")):
 import numpy as np  # noqa: E402
 
 
+CALLISTO_INPUTS = {"Thrust": [300.0, -200.0, 40000.0], "beta1": 0.0, "beta2": 0.0, "deployCmd": 0.0,
+                   "F_rcs": [0.0, 0.0, 0.0], "T_rcs": [0.0, 0.0, 0.0]}
+
+
 def _models(n):
     from vlvl.apps.scenarios import build_model
+    from vlvl.vehicles import Callisto
     out = {
-        "bouncing-mass": (lambda: build_model("bouncing-mass"), 3.0, 0.01, ["h", "v"]),
-        "oscillator": (lambda: build_model("oscillator"), 5.0, 0.01, ["mass.s", "mass.v"]),
+        "bouncing-mass": (lambda: build_model("bouncing-mass"), 3.0, 0.01, ["h", "v"], None),
+        "oscillator": (lambda: build_model("oscillator"), 5.0, 0.01, ["mass.s", "mass.v"], None),
+        "callisto": (Callisto, 5.0, 0.01, ["body.r_0[1]", "body.r_0[3]", "body.v_0[3]",
+                                           "tanksAssembly.tank[2].pendulum1.theta[1]"], CALLISTO_INPUTS),
     }
     try:
         import chain
-        out["chain"] = (lambda: chain.build(n), 1.0, 0.001, [f"mass[{n}].s", "mass[1].s"])
+        out["chain"] = (lambda: chain.build(n), 1.0, 0.001, [f"mass[{n}].s", "mass[1].s"], None)
     except ImportError:
         pass
     return out
+
+
+def _fmu_input(path, inputs, t_end):
+    """fmpy input signal (constant over the run) for the FMU's input variables, and simulate()'s dict."""
+    if not inputs:
+        return None, None
+    from fmpy import read_model_description
+    md = read_model_description(path)
+    names = [v.name for v in md.modelVariables if v.causality == "input"]
+    sig = np.zeros(2, dtype=[("time", float)] + [(n, float) for n in names])
+    sig["time"] = [0.0, t_end]
+    for n in names:
+        v = inputs[n.split("[")[0]]
+        sig[n] = v[int(n.split("[")[1][:-1]) - 1] if isinstance(v, list) else v
+    return sig, {k: v for k, v in inputs.items() if any(n.split("[")[0] == k for n in names)}
 
 
 def _best(fn, repeat):
@@ -74,7 +101,7 @@ def main(argv=None):
     ap.add_argument("--n", type=int, default=20, help="chain length (default 20)")
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--tol", type=float, default=1e-8, help="FMU integrator relative tolerance")
-    ap.add_argument("--models", default="bouncing-mass,oscillator,chain")
+    ap.add_argument("--models", default="bouncing-mass,oscillator,chain,callisto")
     args = ap.parse_args(argv)
     warnings.simplefilter("ignore")
     import vlvl as vl
@@ -88,20 +115,23 @@ def main(argv=None):
         if name not in models:
             print(f"skipping unknown model {name}")
             continue
-        build, t_end, dt, names = models[name]
+        build, t_end, dt, names, inputs = models[name]
         t0 = time.perf_counter()
         m = vl.compile(build())
         t_compile = time.perf_counter() - t0
-        m.simulate(t_end, dt)       # warm-up (integrator construction)
-        t_sim, res = _best(lambda: m.simulate(t_end, dt, event_rows=False), args.repeat)
-        line = {"model": name, "states": len(m.states()), "compile": t_compile, "simulate": t_sim}
+        line = {"model": name, "states": len(m.states()), "compile": t_compile}
         for kind in ("cs", "me"):
             t0 = time.perf_counter()
             path = export_fmu(m, os.path.join(tmp, f"{name}_{kind}.fmu"), kind=kind, stop_time=t_end)
             line[f"export {kind}"] = time.perf_counter() - t0
+            sig, sim_inputs = _fmu_input(path, inputs, t_end)
+            if "simulate" not in line:
+                m.simulate(t_end, dt, inputs=sim_inputs)       # warm-up (integrator construction)
+                line["simulate"], res = _best(lambda: m.simulate(t_end, dt, event_rows=False, inputs=sim_inputs),
+                                              args.repeat)
             d = extract(path, unzipdir=os.path.join(tmp, f"{name}_{kind}"))
-            run = (lambda d=d: simulate_fmu(d, validate=False, stop_time=t_end, output_interval=dt, output=names,
-                                            relative_tolerance=args.tol))
+            run = (lambda d=d, sig=sig: simulate_fmu(d, validate=False, stop_time=t_end, output_interval=dt,
+                                                     output=names, input=sig, relative_tolerance=args.tol))
             t_fmu, r = _best(run, args.repeat)
             line[f"fmu {kind}"] = t_fmu
             line[f"err {kind}"] = _err(r, res, names)

@@ -82,3 +82,35 @@ def test_gains_refuse_unreachable_poles_and_bad_input():
         ema_gains(0.0, 40.0, 0.01, 4e-3, 768.0)
     with pytest.raises(ParameterError, match="stiffer or more damped"):
         ema_gains(0.7, 5.0, 0.01, 4e-3, 768.0, omega_i=0.5, K_s=1e9)
+
+
+@pytest.mark.parametrize("kind", ["bandpass", "notch"])
+def test_force_feedback_filter(kind):
+    import vlvl as vl
+    from vlvl.tvc.control import EmaController
+    wf, zf, KF = 100.0, 0.5, 2.0e-3
+    ctrl = EmaController(K_x=0.0, K_w=0.0, forceFeedback=True, K_F=KF, w_f=wf, zeta_f=zf, filter=kind)
+    model = vl.compile(ctrl)
+    sine = model.simulate(t_end=1.0, dt_out=1e-4,
+                          inputs={"x_ref": 0.0, "x": 0.0, "w_m": 0.0, "F": lambda t: 1000.0 * math.sin(wf * t)})
+    late = sine.t > 0.6
+    amp = np.max(np.abs(sine["tau_ref"][late]))
+    dc = model.simulate(t_end=1.0, dt_out=1e-3, inputs={"x_ref": 0.0, "x": 0.0, "w_m": 0.0, "F": 1000.0})
+    if kind == "bandpass":
+        assert amp == pytest.approx(KF * 1000.0, rel=2e-3)      # unit gain at the centre
+        assert abs(dc.final("tau_ref")) < 1e-6                  # no static path: the static response is kept
+        # in phase with the force at the centre: tau = -K_F F
+        assert np.max(np.abs(sine["tau_ref"][late] + KF * 1000.0 * np.sin(wf * sine.t[late]))) < 5e-3 * KF * 1000
+    else:
+        assert amp < 2e-3 * KF * 1000.0                         # the notch rejects the centre
+        assert dc.final("tau_ref") == pytest.approx(-KF * 1000.0, rel=1e-6)
+
+
+def test_force_feedback_off_ignores_the_force():
+    import vlvl as vl
+    from vlvl.tvc.control import EmaController
+    ctrl = EmaController(K_x=100.0, K_w=0.5, K_i=2.0, K_ff=30.0)
+    res = vl.compile(ctrl).simulate(t_end=0.1, dt_out=1e-3, inputs={"x_ref": 0.01, "x": 0.0, "w_m": 0.2, "F": 5000.0})
+    e_w = 100.0 * 0.01 - 0.2
+    expected = 0.5 * e_w + 2.0 * e_w * res.t + 30.0 * 0.01
+    assert np.max(np.abs(res["tau_ref"] - expected)) < 1e-9

@@ -19,7 +19,7 @@ from __future__ import annotations
 
 from ..core import Binding, Bus, Component, Parameter, Port, RealInput, RealOutput, Slot
 from ..core.component import _collect
-from ..core.errors import ModelDefinitionError
+from ..core.errors import ModelDefinitionError, SlotError
 from ..electrical.multiphase.interfaces import Plug
 from ..mechanics import rotational as rot
 from ..mechanics.translational import Fixed, ForceSensor, RelPositionSensor, RelSpeedSensor
@@ -33,6 +33,15 @@ from .motor import MotorL1
 from .mpt import MptFunctional, check_init
 from .parameters import EmaBenchParameters
 from .pde import PdeL1, PdeL2
+
+
+def _require_kind(owner: Component, slot: str, contract: type):
+    """A slot's variant must derive from its contract, not only match its ports (a motor has the
+    ports of a PDE contract: ``tau_ref``)."""
+    value = getattr(owner, slot)
+    if not isinstance(value, contract):
+        raise SlotError(f"{owner._path_or_class(slot)}: {type(value).__name__} is not a {contract.__name__} "
+                        f"variant (derive it from vlvl.tvc.interfaces.{contract.__name__})")
 
 
 def _family_ports(comp: Component, interface: str):
@@ -111,6 +120,8 @@ class EmaBody(Component):
 
     def __init__(self, compliance=None, **kw):
         super().__init__(**kw)
+        _require_kind(self, "motor", MotorContract)
+        _require_kind(self, "mpt", MptContract)
         self.interface = self.motor.interface
         _family_ports(self, self.interface)
         self.compliance = compliance if compliance is not None else StructuralCompliance()
@@ -223,6 +234,8 @@ class EngineBay(Component):
 
     def __init__(self, **kw):
         super().__init__(**kw)
+        _require_kind(self, "pde1", PdeContract)
+        _require_kind(self, "pde2", PdeContract)
         self.connect(self.tau_ref1, self.pde1.tau_ref)
         self.connect(self.tau_ref2, self.pde2.tau_ref)
 
@@ -255,6 +268,7 @@ class EmaDrive(Component):
 
     def __init__(self, motor=None, mpt=None, controller=None, compliance=None, **kw):
         super().__init__(**kw)
+        _require_kind(self, "pde", PdeContract)
         self.ema = Ema(motor=motor, mpt=mpt, controller=controller, compliance=compliance)
         check_family(self.pde, self.ema.motor, self._path_or_class())
         self.connect(self.x_ref, self.ema.x_ref)

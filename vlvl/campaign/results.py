@@ -93,9 +93,15 @@ class CampaignResult:
 
     def influence(self, flag: str | None = None):
         """Dispersed targets ranked by |correlation| with ``flag`` (default: pass, else the first metric)."""
-        flag = flag or ("pass" if self.criteria else (self.metrics[0] if self.metrics else None))
+        if flag is None:
+            flag = "pass" if self.criteria else None
+            if flag is not None and np.nanstd(self.column(flag)) == 0 and self.metrics:
+                flag = self.metrics[0]          # every run passed (or none): rank by the first metric
+            elif flag is None and self.metrics:
+                flag = self.metrics[0]
         if flag is None:
             return []
+        self.influence_flag = flag
         y = self.column(flag)
         out = []
         for t in self.targets:
@@ -175,7 +181,8 @@ class CampaignResult:
             ax.set_xlabel(ta)
             ax.set_ylabel(tb)
             what = "pass (green) / no pass (red)" if self.criteria else "runs"
-            ax.set_title(f"{what} over the two most influential dispersions", fontsize=9)
+            ax.set_title(f"{what} over the two dispersions most correlated with "
+                         f"{getattr(self, 'influence_flag', 'the outcome')}", fontsize=9)
             if (~ok).any():
                 ax.legend(fontsize=7)
             ax.grid(True, alpha=0.3)

@@ -13,9 +13,10 @@ from vlvl.apps.validation import reference_root  # noqa: E402
 FILES = _runner.example_files()
 
 
-@pytest.mark.skipif(not reference_root().is_dir(), reason="shared/refdata/msl not available")
 @pytest.mark.parametrize("path", FILES, ids=[p.stem for p in FILES])
 def test_msl_reference(path):
+    if not _runner.has_reference(path):
+        pytest.skip(f"no reference for {path.stem} (neither vendored nor in {reference_root()})")
     comps, res, _ = _runner.run(path)
     bad = [f"{c.name}: {c.max_deviation:.2e} at t={c.t_worst:.4g}" for c in comps if not c.passed]
     assert comps, "no compared signals"

@@ -12,6 +12,6 @@ from .sensors import CurrentSensor, VoltageSensor
 __all__ = ["Pin", "OnePort", "Ground", "Resistor", "Capacitor", "Inductor", "ConstantVoltage",
            "SignalVoltage", "ConstantCurrent", "SignalCurrent", "SineVoltage", "VoltageSensor",
            "CurrentSensor"]
-from .ideal import (IdealClosingSwitch, IdealDiode, IdealOpeningSwitch, IdealSwitch,  # noqa: E402
-                    VariableResistor)
-__all__ += ["IdealDiode", "IdealSwitch", "IdealOpeningSwitch", "IdealClosingSwitch", "VariableResistor"]
+from .ideal import (IdealClosingSwitch, IdealDiode, IdealGTOThyristor, IdealOpeningSwitch,  # noqa: E402
+                    IdealSwitch, VariableResistor)
+__all__ += ["IdealDiode", "IdealGTOThyristor", "IdealSwitch", "IdealOpeningSwitch", "IdealClosingSwitch", "VariableResistor"]

@@ -142,6 +142,50 @@ class IdealClosingSwitch(_IdealSwitching):
         self._characteristic(ca.logic_not(self.control))
 
 
+class IdealGTOThyristor(_IdealSwitching):
+    """Ideal GTO thyristor (MSL ``Analog.Ideal.IdealGTOThyristor``), the IGBT-like switch of the
+    power converters: conducting (``Ron``) while ``fire`` is true and ``s >= 0``, blocking
+    (``Goff``) otherwise: ``off = s < 0 or not fire``.
+
+    A turn-on or turn-off by ``fire`` is an event of the control signal; the natural turn-off when
+    the current reverses (``s`` crossing 0) is an exact state event. It conducts only from p to n:
+    combined with an anti-parallel :class:`IdealDiode` it forms a transistor with freewheeling
+    diode.
+
+    Ports
+    -----
+    p, n : Pin
+        Anode (collector) and cathode (emitter).
+    fire : BooleanInput
+        Gate signal (true: turn on).
+    Parameters
+    ----------
+    Ron : Ohm
+        Closed thyristor resistance. Goff : S opened thyristor conductance.
+    Vknee : V
+        Forward threshold voltage.
+    Variables
+    ---------
+    v : V
+        Voltage drop p.v - n.v. i : A current from p to n.
+    s : 1
+        Position on the characteristic. off : Boolean blocking state.
+    LossPower : W
+        Dissipated power ``v * i``.
+    """
+
+    partial = False
+    Vknee = Parameter(0.0, unit="V", min=0.0, description="Forward threshold voltage")
+    fire = BooleanInput(description="Gate: true => thyristor may conduct")
+    off = Boolean(True, description="Switching state (true: blocking)")
+
+    def equations(self):
+        super().equations()
+        blocking = ca.logic_or(self.s < 0, ca.logic_not(self.fire))
+        self.eq(self.off, blocking)
+        self._characteristic(blocking, self.Vknee)
+
+
 class VariableResistor(OnePort):
     """Ideal linear resistor with the resistance as input signal: ``v = R * i``.
 

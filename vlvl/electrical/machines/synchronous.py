@@ -33,6 +33,7 @@ import casadi as ca
 from ...core import Component, Parameter, Port, Variable
 from ...mechanics.rotational import Flange
 from ..multiphase import Plug
+from .losses import friction_torque, permanent_magnet_torque, stray_load_torque
 from .spacephasors import from_space_phasor, rotate, to_space_phasor
 
 
@@ -87,11 +88,6 @@ class SM_PermanentMagnetData:  # noqa: N801 - MSL name
 _D = SM_PermanentMagnetData()
 
 
-def _signed_power(w, wref, power):
-    """``sign(w) * (|w|/wref)^power`` (relations on w: an event where w changes sign)."""
-    return ca.sign(w) * (ca.fabs(w) / wref) ** power
-
-
 class SM_PermanentMagnet(Component):  # noqa: N801 - MSL name
     """Permanent magnet synchronous machine, m = 3 phases, dq model without damper cage.
 
@@ -127,6 +123,9 @@ class SM_PermanentMagnet(Component):  # noqa: N801 - MSL name
         Stray load torque ``-PRef/wRef*(iRMS/IRef)^2*sign(w)*(|w|/wRef)^power_w``.
     pm_PRef, pm_c, pm_IRef, pm_power_I, pm_wRef, pm_power_w
         Permanent magnet loss torque ``-PRef/wRef*(c + (1-c)*(iRMS/IRef)^power_I)*sign(w)*(|w|/wRef)^power_w``.
+        The stray load and PM speed laws (and the PM current law) are C1-regularized inside
+        ``|w| < 1e-3*friction_wRef`` (``iRMS < 1e-3*IRef``) so that any exponent integrates through a speed
+        reversal and zero current; MSL's law holds unchanged outside (see :mod:`.losses`).
     useSupport, useFriction, useStatorCore, useStrayLoad, usePermanentMagnetLosses : bool
         Structural switches (all false by default).
     Variables
@@ -276,23 +275,20 @@ class SM_PermanentMagnet(Component):  # noqa: N801 - MSL name
         tau_loss = 0.0
         irms2 = ca.sumsqr(i_s) / m
         if self.useFriction:
-            wref, pw = self.friction_wRef, self.friction_power_w
-            tau_ref = self.friction_PRef / wref
-            w_lin = 0.001 * wref
-            tau_lin = tau_ref * (w_lin / wref) ** pw
-            tau_f = -ca.if_else(ca.fabs(w) > w_lin, tau_ref * _signed_power(w, wref, pw), tau_lin * w / w_lin)
+            tau_f = friction_torque(w, self.friction_PRef, self.friction_wRef, self.friction_power_w)
             self.eq(self.lossPowerFriction, -tau_f * w)
             tau_loss = tau_loss + tau_f
+        # one border for every speed law (MSL's friction w_linear): the loss laws switch together at
+        # one shared relation instead of at several relations that cross at the same instant
+        w_lin = 0.001 * self.friction_wRef
         if self.useStrayLoad:
-            tau_ref = self.strayLoad_PRef / self.strayLoad_wRef
-            tau_sl = -tau_ref * irms2 / self.strayLoad_IRef ** 2 * \
-                _signed_power(w, self.strayLoad_wRef, self.strayLoad_power_w)
+            tau_sl = stray_load_torque(w, irms2, self.strayLoad_PRef, self.strayLoad_IRef, self.strayLoad_wRef,
+                                       self.strayLoad_power_w, w_lin)
             self.eq(self.lossPowerStrayLoad, -tau_sl * w)
             tau_loss = tau_loss + tau_sl
         if self.usePermanentMagnetLosses:
-            tau_ref = self.pm_PRef / self.pm_wRef
-            cur = (irms2 / self.pm_IRef ** 2) ** (self.pm_power_I / 2)
-            tau_pm = -tau_ref * (self.pm_c + (1 - self.pm_c) * cur) * _signed_power(w, self.pm_wRef, self.pm_power_w)
+            tau_pm = permanent_magnet_torque(w, irms2, self.pm_PRef, self.pm_c, self.pm_IRef, self.pm_power_I,
+                                             self.pm_wRef, self.pm_power_w, w_lin)
             self.eq(self.lossPowerPermanentMagnet, -tau_pm * w)
             tau_loss = tau_loss + tau_pm
         # mechanics

@@ -8,9 +8,9 @@ from .interfaces import MultiPhaseComponent, OnePort, Plug, plug_port
 from .basic import (CurrentSensor, Delta, PlugToPin_n, PlugToPin_p, PlugToPins_n, PlugToPins_p,
                     PotentialSensor, Resistor, Star, VoltageSensor)
 from .sources import SignalCurrent, SignalVoltage, SineVoltage, symmetric_orientation
-from .ideal import DiodeBridge2mPulse, IdealDiode
+from .ideal import DiodeBridge2mPulse, IdealDiode, IdealGTOThyristor
 
 __all__ = ["Plug", "plug_port", "MultiPhaseComponent", "OnePort", "Star", "Delta", "PlugToPin_p",
            "PlugToPin_n", "PlugToPins_p", "PlugToPins_n", "Resistor", "PotentialSensor", "VoltageSensor",
            "CurrentSensor", "SignalVoltage", "SignalCurrent", "SineVoltage", "symmetric_orientation",
-           "IdealDiode", "DiodeBridge2mPulse"]
+           "IdealDiode", "IdealGTOThyristor", "DiodeBridge2mPulse"]

@@ -1,9 +1,9 @@
-"""Polyphase ideal elements and power converters: IdealDiode (m phases), DiodeBridge2mPulse."""
+"""Polyphase ideal elements and power converters: IdealDiode, IdealGTOThyristor (m phases), DiodeBridge2mPulse."""
 from __future__ import annotations
 
 import casadi as ca
 
-from ...core import Parameter, Port, Variable
+from ...core import BooleanInput, Parameter, Port, Variable
 from ..analog.interfaces import Pin
 from .interfaces import MultiPhaseComponent, OnePort, Plug
 
@@ -46,6 +46,46 @@ class IdealDiode(OnePort):
             v, i = _diode(self.s[k], self.Ron[k], self.Goff[k], self.Vknee[k])
             self.eq(self.v[k], v)
             self.eq(self.i[k], i)
+        self.eq(self.LossPower, self.v * self.i)
+
+
+class IdealGTOThyristor(OnePort):
+    """m ideal GTO thyristors between plug_p (anodes) and plug_n (cathodes), gates ``fire[m]``;
+    see :class:`vlvl.electrical.analog.IdealGTOThyristor` (``off = s < 0 or not fire``).
+
+    Ports
+    -----
+    plug_p, plug_n : Plug
+    fire[m] : BooleanInput
+        Gate signals.
+    Parameters
+    ----------
+    m : int
+        Number of phases.
+    Ron[m] : Ohm
+        Closed resistances. Goff[m] : S opened conductances. Vknee[m] : V threshold voltages.
+    Variables
+    ---------
+    s[m] : 1
+        Positions on the characteristics. LossPower[m] : W dissipated power.
+    """
+
+    partial = False
+    _per_phase = {**OnePort._per_phase,
+                  "Ron": ("parameter", 1e-5, "Ohm", "Closed resistance"),
+                  "Goff": ("parameter", 1e-5, "S", "Opened conductance"),
+                  "Vknee": ("parameter", 0.0, "V", "Threshold voltage"),
+                  "s": ("variable", -1.0, "1", "Auxiliary variables (start guess: blocking)"),
+                  "LossPower": ("variable", None, "W", "Loss power leaving component via heat port")}
+    _per_phase_signals = {"fire": lambda m: BooleanInput(shape=m, description="Gate signals")}
+
+    def equations(self):
+        super().equations()
+        for k in range(int(self.m)):
+            s = self.s[k]
+            off = ca.logic_or(s < 0, ca.logic_not(self.fire[k]))
+            self.eq(self.v[k], s * ca.if_else(off, 1.0, self.Ron[k]) + self.Vknee[k])
+            self.eq(self.i[k], s * ca.if_else(off, self.Goff[k], 1.0) + self.Goff[k] * self.Vknee[k])
         self.eq(self.LossPower, self.v * self.i)
 
 

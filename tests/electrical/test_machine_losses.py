@@ -124,3 +124,46 @@ def test_open_and_grounded_star_point_give_the_same_motion():
     b = vl.compile(ReversingRig(losses=False, open_star=False)).simulate(t_end=0.3, dt_out=1e-3)
     wa, wb = a["smpm.wMechanical"], b["smpm.wMechanical"]
     assert np.max(np.abs(wa - wb)) <= 1e-4 * np.max(np.abs(wa))
+
+
+class CoreLossRig(ReversingRig):
+    """ReversingRig with the stator core losses as well (star point open)."""
+
+    def __init__(self, **kw):
+        vl.Component.__init__(self, **kw)
+        data = SM_PermanentMagnetData()
+        extra = dict(friction_PRef=50.0, friction_power_w=0.5, statorCore_PRef=20.0, pm_PRef=50.0, pm_c=0.2,
+                     pm_power_I=1.5, pm_power_w=0.5)
+        self.smpm = SM_PermanentMagnet(**{**data.parameters(), **extra}, useFriction=True, useStatorCore=True,
+                                       usePermanentMagnetLosses=True)
+        self.source = SineVoltage(m=3, V=20.0, f=5.0)
+        self.star = Star(m=3)
+        self.ground = Ground()
+        self.terminalBox = TerminalBox()
+        self.load = Inertia(J=0.01)
+        self.connect(self.source.plug_n, self.star.plug_p)
+        self.connect(self.star.pin_n, self.ground.p)
+        self.connect(self.source.plug_p, self.terminalBox.plugSupply)
+        self.connect(self.terminalBox.plug_sp, self.smpm.plug_sp)
+        self.connect(self.terminalBox.plug_sn, self.smpm.plug_sn)
+        self.connect(self.smpm.flange, self.load.flange_a)
+
+
+def test_open_star_point_zero_sequence_is_not_a_state():
+    # i0 = sum(is)/3 and the open star's sum(is) = 0 together say i0 = 0: the alias stage exposes
+    # that linear constraint (vlvl.core.alias.expose_linear_constraints), so i_0_s is no state
+    model = vl.compile(CoreLossRig())
+    states = model.states()
+    assert "smpm.i_0_s" not in states
+    assert sorted(states) == ["load.phi", "load.w", "smpm.idq_sr[1]", "smpm.idq_sr[2]"]
+    grounded = vl.compile(ReversingRig(losses=False, open_star=False)).states()
+    assert "smpm.i_0_s" in grounded          # star point grounded: the zero sequence current is a state
+
+
+def test_machine_with_core_losses_through_reversals_at_default_tolerances():
+    # before the zero-sequence fix the event re-solve was singular here ("the new mode is singular")
+    res = vl.compile(CoreLossRig()).simulate(t_end=0.3, dt_out=1e-3)
+    w = res["smpm.wMechanical"]
+    assert np.count_nonzero(np.diff(np.sign(w[np.abs(w) > 1e-3]))) >= 2
+    assert res["smpm.lossPowerStatorCore"].min() >= 0.0
+    assert np.max(np.abs(res["smpm.i_0_s"])) <= 1e-9

@@ -321,3 +321,98 @@ def eliminate_derivative_aliases(flat, result: AliasResult, keep_names: set):
             result.substitutions[S[k].name()] = D[k]
         flat.variables = [v for v in flat.variables if v.name not in eliminated]
     return result
+
+
+def expose_linear_constraints(flat, known: set | None = None, tol: float = 1e-10) -> int:
+    """Make constraints on differentiated variables that hide in linear equations explicit.
+
+    A combination of linear equations with constant coefficients can eliminate every algebraic
+    unknown and leave a relation among differentiated variables only; the structural analysis
+    cannot see it (each equation alone still contains algebraic unknowns), so such a variable
+    would stay a state although it is constrained. Example: a three-phase machine with its star
+    point left open has ``i0 = (i1 + i2 + i3)/3`` and, from the star connection, ``i1 + i2 + i3 = 0``,
+    while ``i0`` is differentiated (``v0 = L0 der(i0)``): together they say ``i0 = 0``.
+
+    Gaussian elimination over the algebraic unknowns of the linear equations (those whose
+    coefficients are numbers and which contain no derivative symbol) finds these combinations;
+    each one replaces the equation it was formed from (an invertible row operation, so the
+    system is unchanged), with the algebraic terms dropped exactly. The index reduction then
+    differentiates the exposed constraint like any other. Returns the number of constraints exposed.
+    """
+    import numpy as np
+
+    known = set(known or ())
+    levels = getattr(flat, "levels", {}) or {}
+    bases = {v.name for v in flat.variables if v.kind == "continuous"}
+    diffd = {n for n, lv in levels.items() if len(lv) > 1}
+    der_syms = {s.name() for lv in levels.values() for s in lv[1:]}
+    allowed = bases | {p.name for p in flat.parameters} | known
+    cands = []
+    for k, eq in enumerate(flat.equations):
+        syms = ca.symvar(eq.res)
+        if not syms or len(syms) > 64:
+            continue
+        names = [s.name() for s in syms]
+        if any(n in der_syms or n not in allowed for n in names):
+            continue
+        vs = [s for s in syms if s.name() in bases]
+        if not vs:
+            continue
+        jac = ca.jacobian(eq.res, ca.vertcat(*vs))
+        if not jac.is_constant():
+            continue
+        cands.append((k, vs, np.array(ca.DM(jac)).ravel()))
+    if len(cands) < 2 or not any(s.name() in diffd for _, vs, _ in cands for s in vs):
+        return 0
+    col_of, syms_of = {}, {}
+    for _, vs, _ in cands:
+        for s in vs:
+            if s.name() not in col_of:
+                col_of[s.name()] = len(col_of)
+                syms_of[s.name()] = s
+    names = list(col_of)
+    alg_cols = [col_of[n] for n in names if n not in diffd]
+    dif_cols = [col_of[n] for n in names if n in diffd]
+    A = np.zeros((len(cands), len(names)))
+    for r, (_, vs, coef) in enumerate(cands):
+        for s, c in zip(vs, coef):
+            A[r, col_of[s.name()]] = c
+    scale = np.max(np.abs(A), axis=1)
+    T = np.eye(len(cands))
+    free = np.ones(len(cands), dtype=bool)
+    for c in alg_cols:
+        rows = np.flatnonzero(free & (np.abs(A[:, c]) > tol * scale))
+        if not rows.size:
+            continue
+        p = rows[np.argmax(np.abs(A[rows, c]))]
+        free[p] = False
+        others = np.flatnonzero(np.abs(A[:, c]) > 0)
+        others = others[others != p]
+        f = A[others, c] / A[p, c]
+        A[others] -= f[:, None] * A[p]
+        T[others] -= f[:, None] * T[p]
+        A[others, c] = 0.0
+    exposed = 0
+    for r in np.flatnonzero(free):
+        if np.any(np.abs(A[r, alg_cols]) > tol * scale[r]) if alg_cols else False:
+            continue
+        dif = [(names[c], A[r, c]) for c in dif_cols if abs(A[r, c]) > tol * scale[r]]
+        if not dif:
+            continue        # a redundant equation: left to the structural check
+        zero = {s.name(): 0.0 for _, vs, _ in cands for s in vs}
+        offset = ca.SX(0.0)
+        for i in np.flatnonzero(np.abs(T[r]) > 0):
+            k, vs, _ = cands[i]
+            offset = offset + T[r, i] * ca.substitute(flat.equations[k].res, ca.vertcat(*vs),
+                                                      ca.DM([zero[s.name()] for s in vs]))
+        res = offset
+        for n, c in dif:
+            res = res + c * syms_of[n]
+        k = cands[r][0]
+        old = flat.equations[k]
+        flat.equations[k] = type(old)(res, old.component,
+                                      f"linear constraint on {', '.join(n for n, _ in dif)} "
+                                      f"(combination of linear equations, replaces: {old.label()})",
+                                      old.origin)
+        exposed += 1
+    return exposed

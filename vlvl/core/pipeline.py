@@ -11,7 +11,8 @@ import time as _time
 import casadi as ca
 import numpy as np
 
-from .alias import AliasResult, apply_substitution, eliminate_aliases, eliminate_derivative_aliases
+from .alias import (AliasResult, apply_substitution, eliminate_aliases, eliminate_derivative_aliases,
+                    expose_linear_constraints)
 from .errors import ModelDefinitionError, StructuralError
 from .flatten import flatten
 from .index_reduction import reduce_index
@@ -136,6 +137,7 @@ def compile(component, *, name: str | None = None, codegen: bool = False) -> Mod
         {s_.name() for _, s_ in disc_inputs} | ({ta.name(), tb.name()} if real_inputs else set())
     aliases = eliminate_aliases(flat, keep_names=set(), known=known)
     eliminate_derivative_aliases(flat, aliases, keep_names=set())
+    expose_linear_constraints(flat, known=known)
     timings["alias"] = _time.perf_counter() - tstage
 
     # ---- structure + index reduction

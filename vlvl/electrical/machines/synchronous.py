@@ -254,11 +254,14 @@ class SM_PermanentMagnet(Component):  # noqa: N801 - MSL name
         v_r = ca.vertcat(self.Lssigma * (did - w_el * i_q) + self.Lmd * did - w_el * psi_q,
                          self.Lssigma * (diq + w_el * i_d) + self.Lmq * diq + w_el * psi_d)
         v_sp = rotate(v_r, -gamma)                  # stator frame
-        v0 = self.Lszero * self.der(self.i_0_s)     # zero sequence
         # currents: zero sequence and space phasor of the phase currents; the core loss current
         # (conductance on v_sp) bypasses the air gap; air gap current in the rotor frame
         i_sp, i0 = to_space_phasor(i_s, m)
         self.eq(self.i_0_s, i0)
+        # zero sequence; with the star point open the connections give sum(is) = 0, so i_0_s = 0 is a
+        # hidden linear constraint on this differentiated variable (exposed by the alias stage,
+        # vlvl.core.alias.expose_linear_constraints, then handled by the index reduction)
+        v0 = self.Lszero * self.der(self.i_0_s)
         if self.useStatorCore:
             gc = self.statorCore_PRef / self.statorCore_VRef ** 2 / m
             i_core = gc * v_sp

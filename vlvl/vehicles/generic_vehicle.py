@@ -9,10 +9,13 @@ and every load (thrust, RCS, contact) attaches to F_S.
 from __future__ import annotations
 
 import casadi as ca
+import numpy as np
 
 from ..blocks.sources import BooleanConstant
 from ..buses import MassPropertiesAggregator, VehicleBus, VehicleStateSensor
 from ..core import BooleanInput, Component, Parameter, Port, RealInput, RealOutput, Slot
+from ..core.component import _collect
+from ..core.errors import ParameterError
 from ..multibody import Body, FixedTranslation, VectorConstant, World
 from ..multibody.frames import Frame_b
 from ..tanks.interfaces import NoTanks, TanksAssemblyContract
@@ -68,6 +71,20 @@ class VectorNorm(Component):
 
     def equations(self):
         self.eq(self.y, ca.sqrt(ca.dot(self.u, self.u) + self.eps ** 2))
+
+
+class _OffsetVector(Component):
+    """``y = u + r`` (3-vectors): a point given from the gimbal point, moved to the F_S origin."""
+
+    r = Parameter(None, unit="m", shape=(3,), description="Offset")
+
+    def __init__(self, **kw):
+        super().__init__(**kw)
+        self.u = RealInput(shape=(3,), unit="m", description="Point from the offset origin")
+        self.y = RealOutput(shape=(3,), unit="m", description="Point from the F_S origin")
+
+    def equations(self):
+        self.eq(self.y, self.u + self.r)
 
 
 def _default_tanks():
@@ -170,13 +187,13 @@ class GenericVehicle(Component):
                          w_0_start=list(self.w_0_start))
         dry = dict(self.DRY_BODY)
         dry.update(dryBody or {})
-        self.dryBody = DryBody(**dry)
+        self.dryBody = DryBody(**self.dry_body_without_engine(dry))
         self.gimbal = FixedTranslation(r=self.r_gimbal)
         self.engine = FrameForce()
         self.rcsMount = FixedTranslation(r=self.r_rcs)
         self.rcs = FrameForce(withTorque=True)
         self.states = VehicleStateSensor(quaternionFromFrame=False)
-        self.massProperties = MassPropertiesAggregator(nParts=2)
+        self.massProperties = MassPropertiesAggregator(nParts=3 if self.tvc_carries_engine() else 2)
         self.liquidInertia = VectorConstant(k=[0.0] * 6)
 
         F_S = self.body.frame_a
@@ -218,6 +235,53 @@ class GenericVehicle(Component):
         self.connect(self.tanksAssembly.bus.m_liq_total, mp.m_2)
         self.connect(self.tanksAssembly.bus.r_CM_liq, mp.r_CM_2)
         self.connect(self.liquidInertia.y, mp.I_2)
+        if self.tvc_carries_engine():
+            self.connect_tvc_engine_mass()
+
+    # ------------------------------------------------------------------ TVC engine mass
+    def tvc_carries_engine(self) -> bool:
+        """True when the TVC variant moves the engine as a body of its own (``TvcArchitecture``:
+        ports ``engineMass``/``engineCentreOfMass``/``engineInertia``)."""
+        return "engineMass" in self.tvc.ports() and hasattr(self.tvc, "engine_mass_properties")
+
+    def dry_body_without_engine(self, dry: dict) -> dict:
+        """The dry-body parameters (``DRY_BODY``: the whole dry vehicle, engine included) without the
+        engine when the TVC carries it: mass, centre of mass and inertia (parallel axes, F_S) of
+        the rest, so that dry body + engine at neutral equal the given dry body exactly."""
+        if not self.tvc_carries_engine():
+            return dry
+        full = {k: p.default for k, p in _collect(DryBody, Parameter).items()}
+        full.update(dry)
+        m_e, r_e, I_e = self.tvc.engine_mass_properties()
+        r_e = np.asarray(self.parameter_value("r_gimbal"), float) + r_e
+        m, r = float(full["m"]), np.asarray(full["r_CM"], float)
+        I = np.array([[full["I_11"], full["I_21"], full["I_31"]], [full["I_21"], full["I_22"], full["I_32"]],
+                      [full["I_31"], full["I_32"], full["I_33"]]], float)
+        m_r = m - m_e
+        if m_r <= 0.0:
+            raise ParameterError(f"{self._path_or_class('dryBody')}: dry mass {m} kg does not exceed the engine "
+                                 f"mass {m_e} kg carried by the TVC ({type(self.tvc).__name__})")
+        r_r = (m * r - m_e * r_e) / m_r
+
+        def shift(d):
+            return float(d @ d) * np.eye(3) - np.outer(d, d)
+        I_r = I - (I_e + m_e * shift(r_e - r)) - m_r * shift(r_r - r)
+        if np.min(np.linalg.eigvalsh(I_r)) <= 0.0:
+            raise ParameterError(f"{self._path_or_class('dryBody')}: the dry inertia without the TVC engine is not "
+                                 f"positive definite ({I_r.tolist()}); the engine is too heavy for the dry body")
+        out = dict(full)
+        out.update(m=m_r, r_CM=[float(v) for v in r_r], I_11=float(I_r[0, 0]), I_22=float(I_r[1, 1]),
+                   I_33=float(I_r[2, 2]), I_21=float(I_r[1, 0]), I_31=float(I_r[2, 0]), I_32=float(I_r[2, 1]))
+        return out
+
+    def connect_tvc_engine_mass(self):
+        """Count the moving engine of the TVC in the mass bus (part 3 of ``massProperties``)."""
+        mp = self.massProperties
+        self.engineCentreOfMass = _OffsetVector(r=self.r_gimbal)
+        self.connect(self.tvc.engineMass, mp.m_3)
+        self.connect(self.tvc.engineCentreOfMass, self.engineCentreOfMass.u)
+        self.connect(self.engineCentreOfMass.y, mp.r_CM_3)
+        self.connect(self.tvc.engineInertia, mp.I_3)
 
     def connect_tank_flows(self):
         """Feed the tanks assembly's mass-flow port: ``thrust`` (``massFlow="thrust"``) gets the thrust

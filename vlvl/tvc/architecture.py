@@ -44,7 +44,7 @@ import numpy as np
 
 from ..core import Component, Parameter, RealInput, RealOutput, Slot
 from ..multibody import CutJoint, FixedTranslation
-from ..vehicles.interfaces import TvcContract
+from .interfaces import TvcContract
 from .engine import EmaIdealServo, EngineContract, EngineMultibody, EngineV1
 from .geometry import CALLISTO_ANCHOR1, CALLISTO_ANCHOR2, CALLISTO_ATTACH1, CALLISTO_ATTACH2, TvcGeometry
 

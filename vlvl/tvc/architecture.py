@@ -129,15 +129,18 @@ class TvcArchitecture(TvcContract):
             leg.place(list(B - A))
             anchor = FixedTranslation(r=list(A))
             attach = FixedTranslation(r=list(B))
-            cut = CutJoint(orientation=False)
             setattr(self, f"anchor{i}Mount", anchor)
             setattr(self, f"attach{i}Nozzle", attach)
-            setattr(self, f"nozzleAttachment{i}", cut)
             self.connect(self.frame_mount, anchor.frame_a)
             self.connect(anchor.frame_b, leg.frame_a)
             self.connect(self.engine.frame_b, attach.frame_a)
-            self.connect(leg.frame_b, cut.frame_a)
-            self.connect(cut.frame_b, attach.frame_b)
+            if leg.joints == "rod":
+                self.connect(leg.frame_b, attach.frame_b)
+            else:
+                cut = CutJoint(orientation=False)
+                setattr(self, f"nozzleAttachment{i}", cut)
+                self.connect(leg.frame_b, cut.frame_a)
+                self.connect(cut.frame_b, attach.frame_b)
             self.connect(getattr(self.strokeCommand, f"x_ref{i}"), leg.x_ref)
         # bus and vehicle outputs
         sig = {
@@ -202,9 +205,14 @@ class TvcArchitecture(TvcContract):
         self.eq(self.x2, self.ema2.x)
         self.eq(self.F1, self.ema1.f)
         self.eq(self.F2, self.ema2.f)
-        for i in (1, 2):
-            cut = getattr(self, f"nozzleAttachment{i}")
-            d = cut.frame_b.r_0 - cut.frame_a.r_0
+        for i, leg in ((1, self.ema1), (2, self.ema2)):
+            if leg.joints == "rod":
+                rod = leg.rod
+                d = rod.frame_b.r_0 - rod.frame_a.r_0
+                d = rod.residual * d / (rod.L0 + rod.s)        # along the rod
+            else:
+                cut = getattr(self, f"nozzleAttachment{i}")
+                d = cut.frame_b.r_0 - cut.frame_a.r_0
             self.eq(getattr(self, f"loopResidual{i}"), d)
 
 

@@ -26,7 +26,7 @@ from ..core import Bus, Component, Parameter, Port, RealInput, RealOutput, Slot,
 from ..core.errors import ParameterError
 from ..mechanics.translational.interfaces import Flange as TransFlange
 from ..multibody import Body, Prismatic, Revolute
-from ..multibody.frames import Frame_a, Frame_b, vex
+from ..multibody.frames import Frame_a, Frame_b, ddt, vex
 
 ZERO3 = [0.0, 0.0, 0.0]
 
@@ -288,6 +288,77 @@ class EmaIdealServo(StrokeActuatorContract):
         self.eq(self.F_out, self.F)
 
 
+class ActuatorRod(Component):
+    """Massless actuator rod of variable length between a universal joint at frame_a and a spherical
+    joint at frame_b (a UPS leg as one loop-closing element, after MSL ``UniversalSpherical``).
+
+    The distance of the origins is ``L = L0 + s`` with the stroke ``s`` a state (``v = der(s)``,
+    ``a = der(v)``); the element writes the loop constraint ``|r_b - r_a| = L`` with its exact first
+    and second time derivatives (``frames.ddt``, the stroke's rates as extra symbols), in the form
+    ``p - sqrt(L^2 - q^2) = 0`` with ``p`` the rod's component along its neutral direction ``n``
+    (fixed in frame_a) and ``q^2 = |r_b - r_a|^2 - p^2`` (the branch ``p > 0``: the form has a
+    non-zero gradient even at a poor initial guess ``r_b = r_a``, where ``|r|^2 - L^2`` has none), so
+    one joint coordinate of the loop must be ``dependent`` (one gimbal angle of the engine). Both ends
+    are torque free, so the rod carries only its axial force ``f`` (> 0 pushes frame_b away from
+    frame_a), which is the force of the 1-D drive on ``axis`` (reaction on ``support``, fixed to the
+    housing at frame_a). Compared with a universal joint + :class:`~vlvl.multibody.Prismatic` closed by
+    a spherical :class:`~vlvl.multibody.CutJoint` (three constraints, two more dependent angles and a
+    3-component cut force per leg), this writes one constraint and one force per leg.
+
+    Ports
+    -----
+    frame_a : Frame
+        Anchorage (universal joint). frame_b : Frame, attachment (spherical joint).
+    axis, support : translational Flange
+        1-D drive flange (``axis.s = s``, ``axis.f = f``) and housing (``support.s = 0``).
+    Parameters
+    ----------
+    L0 : m
+        Length at zero stroke.
+    Variables
+    ---------
+    s : m (stroke, state), v : m/s, a : m/s2, f : N (axial force), L : m (actual distance, output),
+    residual : m (``|r_b - r_a| - (L0 + s)``, the loop closure error).
+    """
+
+    frame_a = Port(Frame_a, "Anchorage (universal joint)")
+    frame_b = Port(Frame_b, "Attachment (spherical joint)")
+    axis = Port(TransFlange, "1-D drive flange")
+    support = Port(TransFlange, "1-D housing flange")
+    L0 = Parameter(None, unit="m", min=1e-9, description="Rod length at zero stroke")
+    n = Parameter(None, unit="1", shape=(3,), description="Neutral rod direction a -> b, resolved in frame_a")
+    s = Variable(0.0, fixed=True, unit="m", description="Stroke")
+    v = Variable(0.0, fixed=True, unit="m/s", description="Stroke speed")
+    a = Variable(0.0, unit="m/s2", description="Stroke acceleration")
+    f = Variable(0.0, unit="N", description="Axial force, > 0 pushes frame_b away from frame_a")
+    residual = Variable(0.0, unit="m", description="Loop closure error |r_b - r_a| - (L0 + s)")
+
+    def equations(self):
+        fa, fb = self.frame_a, self.frame_b
+        self.eq(self.v, self.der(self.s))
+        self.eq(self.a, self.der(self.v))
+        rod = fb.r_0 - fa.r_0
+        L = self.L0 + self.s
+        extra = ((self.s, self.v), (self.v, self.a))
+        pn = ca.dot(self.n / ca.norm_2(self.n), fa.R @ rod)
+        g = pn - ca.sqrt(L ** 2 - (ca.dot(rod, rod) - pn ** 2))
+        gd = ddt(g, (fa, fb), extra)
+        self.eq(g, 0.0, "actuator rod length")
+        self.eq(gd, 0.0, "d/dt actuator rod length")
+        self.eq(ddt(gd, (fa, fb), extra), 0.0, "d2/dt2 actuator rod length")
+        e0 = rod / L
+        self.eq(fb.f, -(fb.R @ (self.f * e0)))
+        self.eq(fb.t, ca.SX.zeros(3))
+        self.eq(fa.f, fa.R @ (self.f * e0))
+        self.eq(fa.t, ca.SX.zeros(3))
+        self.eq(self.axis.s, self.s)
+        self.eq(self.axis.f, self.f)
+        self.eq(self.support.s, 0.0)
+        rr = ca.dot(rod, rod)
+        # |rod| - L written without a kink at rod = 0 (a poor initial guess): NaN-free gradient there
+        self.eq(self.residual, (rr - L ** 2) / (ca.sqrt(rr + 1e-30) + L), "loop closure error (output)")
+
+
 def _perpendicular_axes(e):
     """Two unit axes completing the unit vector ``e`` to a right-handed basis ``(u1, u2, e)``."""
     e = np.asarray(e, float) / np.linalg.norm(e)
@@ -333,6 +404,9 @@ class EngineMultibody(Component):
     frame_a = Port(Frame_a, "Anchorage on the structure")
     frame_b = Port(Frame_b, "Rod end (engine attachment)")
     x_ref = RealInput(unit="m", description="Stroke command")
+    joints = Parameter("rod", structural=True,
+                       description="'rod': ActuatorRod (1 constraint); 'prismatic': universal + Prismatic, "
+                                   "closed by a spherical CutJoint in the architecture (3 constraints)")
     r_rod = Parameter(None, unit="m", structural=True,
                       description="Anchorage -> attachment at neutral, resolved in frame_a")
     x = Variable(0.0, unit="m", description="Stroke (distance minus neutral length)")
@@ -356,8 +430,18 @@ class EngineMultibody(Component):
             raise ParameterError(f"{self._path_or_class()}: r_rod must be a non-zero 3-vector (m), got {r_rod!r}")
         self._param_values["r_rod"] = [float(v) for v in r]
         e = r / L0
-        u1, u2 = _perpendicular_axes(e)
         self.L0 = L0
+        if self.joints == "rod":
+            self.rod = ActuatorRod(L0=L0, n=list(e))
+            self.connect(self.frame_a, self.rod.frame_a)
+            self.connect(self.rod.frame_b, self.frame_b)
+            self.connect(self.rod.axis, self.ema.flange_b)
+            self.connect(self.rod.support, self.ema.support)
+            self._placed = True
+            return
+        if self.joints != "prismatic":
+            raise ParameterError(f"{self._path_or_class('joints')}: 'rod' or 'prismatic', got {self.joints!r}")
+        u1, u2 = _perpendicular_axes(e)
         self.universal1 = Revolute(n=list(u1), dependent=True)
         self.universal2 = Revolute(n=list(u2), dependent=True)
         self.prismatic = Prismatic(n=list(e), s_offset=L0, useAxisFlange=True,
@@ -374,5 +458,6 @@ class EngineMultibody(Component):
         if not self._placed:
             raise ParameterError(f"{self._path_or_class()}: the leg has no geometry: pass r_rod=... or use it "
                                  f"inside a TvcArchitecture (which places it)")
-        self.eq(self.x, self.prismatic.s)
-        self.eq(self.f, self.prismatic.f)
+        joint = self.rod if self.joints == "rod" else self.prismatic
+        self.eq(self.x, joint.s)
+        self.eq(self.f, joint.f)

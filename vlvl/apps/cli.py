@@ -24,6 +24,7 @@ import numpy as np
 
 from .. import __version__
 from ..core import SimulationError, VlvlError, compile as _compile
+from ..core.errors import OutputPathError, check_writable
 from .scenarios import Registry, UnknownNameError
 
 EXIT_OK, EXIT_ERROR, EXIT_USAGE = 0, 1, 2
@@ -148,7 +149,10 @@ def _bus_names(res):
 
 
 def _write_logs(res, model, scenario, out_dir, metadata) -> tuple[Path, Path]:
-    out_dir.mkdir(parents=True, exist_ok=True)
+    try:
+        out_dir.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise OutputPathError(f"cannot write to the output folder '{out_dir}': {exc.strerror or exc}") from exc
     csv_path = out_dir / f"{scenario.name}.csv"
     mcap_path = out_dir / f"{scenario.name}.mcap"
     res.to_csv(csv_path, names=_bus_names(res))
@@ -168,6 +172,7 @@ def _cmd_scenarios(args, reg: Registry) -> int:
 def _cmd_run(args, reg: Registry) -> int:
     scenario = reg.scenario(args.scenario)
     out_dir = Path(args.out) if args.out else Path("out") / scenario.name
+    check_writable(out_dir, what="output folder", folder=True)   # before compiling and simulating
     t_end = args.t_end if args.t_end is not None else scenario.t_end
     dt_out = args.dt if args.dt is not None else scenario.dt_out
     overrides = dict(args.set or [])
@@ -239,6 +244,7 @@ def _cmd_info(args, reg: Registry) -> int:
 
 
 def _cmd_export_fmu(args, reg: Registry) -> int:
+    check_writable(args.out, what="FMU")   # before compiling
     model = _compile(reg.model(args.model))
     out = model.export_fmu(args.out, fmi_version=args.fmi, kind=args.kind)
     print(f"wrote {out or args.out} (FMI {args.fmi}, {'co-simulation' if args.kind == 'cs' else 'model exchange'})")
@@ -324,6 +330,9 @@ def main(argv=None, *, registry: Registry | None = None) -> int:
         return _error(str(exc), EXIT_USAGE)
     except VlvlError as exc:
         return _error(str(exc))
+    except OSError as exc:   # a file that cannot be read or written: one line, no traceback
+        where = f" '{exc.filename}'" if getattr(exc, "filename", None) else ""
+        return _error(f"cannot access{where}: {exc.strerror or exc}")
     except KeyboardInterrupt:
         sys.stderr.write("vlvl: interrupted\n")
         return 130

@@ -55,6 +55,8 @@ import zlib
 
 import numpy as np
 
+from ..core.errors import OutputPathError, open_output
+
 ROOT_GROUP = "model"
 _DER = re.compile(r"^der\((.*)\)$")
 
@@ -438,7 +440,11 @@ def write_mcap(result, path, *, model=None, metadata=None, geometry=None, foxglo
     values = np.column_stack([result[n] for n in names]) if names else np.zeros((len(t), 0))
     path = os.fspath(path)
     parent = os.path.dirname(os.path.abspath(path))
-    os.makedirs(parent, exist_ok=True)
+    try:
+        os.makedirs(parent, exist_ok=True)
+    except OSError as exc:
+        raise OutputPathError(f"cannot write the MCAP log '{path}': cannot create folder '{parent}' "
+                              f"({exc.strerror or exc})") from exc
 
     run = {"model": result.model_name, "vlvl_version": vlvl.__version__, "rows": len(t),
            "variables": len(names), "channels": len(groups),
@@ -457,7 +463,7 @@ def write_mcap(result, path, *, model=None, metadata=None, geometry=None, foxglo
         else:
             run[str(key)] = val
 
-    with open(path, "wb") as fh:
+    with open_output(path, "wb", what="MCAP log") as fh:
         w = Writer(fh, compression=CompressionType.ZSTD, enable_crcs=True, enable_data_crcs=True)
         w.start(profile="", library=f"vlvl {vlvl.__version__}")
         channels = []

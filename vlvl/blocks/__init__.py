@@ -5,7 +5,7 @@ from .math import (Abs, Add, Add3, Division, Element, Feedback, Gain, MatrixGain
                    Sign, Sqrt, Sum)
 from .sources import (BooleanConstant, BooleanPulse, BooleanStep, Constant, Cosine, KinematicPTP, Pulse,
                       Ramp, SampleTrigger, Sine, Step, TimeTable)
-from .continuous import (PI, PID, CriticalDamping, DeadZone, Der, Derivative, FirstOrder, Integrator,
+from .continuous import (PI, PID, CriticalDamping, DeadZone, Der, Derivative, Filter, FirstOrder, Integrator,
                          LimIntegrator, Limiter, LimPID, LowpassButterworth, Notch, RateLimiter,
                          SecondOrder, SlewRateLimiter, StateSpace, TransferFunction)
 from .discrete import PWM, Sampler, ZeroOrderHold
@@ -19,7 +19,7 @@ __all__ = [
     "Replicator", "Sign", "Sqrt", "Sum",
     "BooleanConstant", "BooleanPulse", "BooleanStep", "Constant", "Cosine", "KinematicPTP", "Pulse", "Ramp",
     "SampleTrigger", "Sine", "Step", "TimeTable",
-    "PI", "PID", "CriticalDamping", "DeadZone", "Der", "Derivative", "FirstOrder", "Integrator",
+    "PI", "PID", "CriticalDamping", "DeadZone", "Der", "Derivative", "Filter", "FirstOrder", "Integrator",
     "LimIntegrator", "Limiter", "LimPID", "LowpassButterworth", "Notch", "RateLimiter", "SecondOrder",
     "SlewRateLimiter", "StateSpace", "TransferFunction",
     "PWM", "Sampler", "ZeroOrderHold",

@@ -25,7 +25,6 @@ from .math import Add, Add3, Gain
 from .sources import Constant
 
 _EPS = 2.220446049250313e-16     # Modelica.Constants.eps
-_SMALL = 1e-60                   # Modelica.Constants.small
 
 
 def _init(comp, name="initType", choices=INIT_TYPES):
@@ -135,7 +134,7 @@ class Derivative(SISO):
     """
 
     k = Parameter(1.0, unit="1", description="Gain")
-    T = Parameter(0.01, unit="s", min=_SMALL, description="Time constant (T > 0 required)")
+    T = Parameter(0.01, unit="s", min=0.0, min_exclusive=True, description="Time constant (T > 0 required)")
     initType = Parameter("NoInit", structural=True, description="Type of initialization")
     x_start = Parameter(0.0, description="Initial or guess value of state")
     y_start = Parameter(0.0, description="Initial value of output")
@@ -166,7 +165,7 @@ class FirstOrder(SISO):
     """
 
     k = Parameter(1.0, unit="1", description="Gain")
-    T = Parameter(1.0, unit="s", description="Time constant")
+    T = Parameter(1.0, unit="s", min=0.0, min_exclusive=True, description="Time constant")
     initType = Parameter("NoInit", structural=True, description="Type of initialization")
     y_start = Parameter(0.0, description="Initial or guess value of output (= state)")
 
@@ -233,7 +232,7 @@ class PI(SISO):
     """
 
     k = Parameter(1.0, unit="1", description="Gain")
-    T = Parameter(1.0, unit="s", min=_SMALL, description="Time constant (T > 0 required)")
+    T = Parameter(1.0, unit="s", min=0.0, min_exclusive=True, description="Time constant (T > 0 required)")
     initType = Parameter("NoInit", structural=True, description="Type of initialization")
     x_start = Parameter(0.0, description="Initial or guess value of state")
     y_start = Parameter(0.0, description="Initial value of output")
@@ -283,7 +282,7 @@ class PID(SISO):
     """
 
     k = Parameter(1.0, unit="1", description="Gain")
-    Ti = Parameter(0.5, unit="s", min=_SMALL, description="Time constant of Integrator")
+    Ti = Parameter(0.5, unit="s", min=0.0, min_exclusive=True, description="Time constant of Integrator")
     Td = Parameter(0.1, unit="s", min=0.0, description="Time constant of Derivative block")
     Nd = Parameter(10.0, min=100 * _EPS, description="The higher Nd, the more ideal the derivative block")
     initType = Parameter("DoNotUse_InitialIntegratorState", structural=True,
@@ -373,9 +372,9 @@ class SlewRateLimiter(SISO):
     initType : structural, default ``"SteadyState"`` (``y = u``); ``"InitialOutput"``: ``y = y_start``.
     """
 
-    Rising = Parameter(1.0, min=_SMALL, description="Maximum rising slew rate [+small..+inf)")
+    Rising = Parameter(1.0, min=0.0, min_exclusive=True, description="Maximum rising slew rate [+small..+inf)")
     Falling = Parameter(None, description="Maximum falling slew rate (default -Rising)")
-    Td = Parameter(0.001, unit="s", min=_SMALL, description="Derivative time constant")
+    Td = Parameter(0.001, unit="s", min=0.0, min_exclusive=True, description="Derivative time constant")
     initType = Parameter("SteadyState", structural=True, description="Type of initialization")
     y_start = Parameter(0.0, description="Initial or guess value of output")
 
@@ -429,7 +428,7 @@ class LimPID(Block):
 
     controllerType = Parameter("PID", structural=True, description="Type of controller")
     k = Parameter(1.0, unit="1", min=0.0, description="Gain of controller")
-    Ti = Parameter(0.5, unit="s", min=_SMALL, description="Time constant of Integrator block")
+    Ti = Parameter(0.5, unit="s", min=0.0, min_exclusive=True, description="Time constant of Integrator block")
     Td = Parameter(0.1, unit="s", min=0.0, description="Time constant of Derivative block")
     yMax = Parameter(1.0, description="Upper limit of output")
     yMin = Parameter(None, description="Lower limit of output (default -yMax)")
@@ -661,7 +660,7 @@ class LowpassButterworth(SISO):
     """
 
     n = Parameter(2, structural=True, description="Order of filter")
-    f = Parameter(1.0, unit="Hz", description="Cut-off frequency")
+    f = Parameter(1.0, unit="Hz", min=0.0, min_exclusive=True, description="Cut-off frequency")
     gain = Parameter(1.0, description="Gain (= amplitude of frequency response at zero frequency)")
     initType = Parameter("NoInit", structural=True, description="Type of initialization")
     xr_start = Parameter(0.0, description="Initial or guess value of real pole for uneven order otherwise dummy")
@@ -728,7 +727,11 @@ class CriticalDamping(SISO):
     """Critically damped filter of order n: n equal real poles.
 
     ``der(x[1]) = (u - x[1]) w``, ``der(x[i]) = (x[i-1] - x[i]) w``, ``y = x[n]``, with
-    ``w = 2 pi f / alpha``; ``alpha = sqrt(2^(1/n) - 1)`` if ``normalized`` (then -3 dB at f), else 1.
+    ``w = 2 pi f / alpha``; ``alpha = sqrt(2^(1/n) - 1)`` if ``normalized`` (then ``|H| = 1/sqrt(2)``,
+    -3.01 dB, at f), else 1. This is MSL's ``Blocks.Continuous.CriticalDamping`` block. MSL's
+    general ``Blocks.Continuous.Filter`` with ``analogFilter = CriticalDamping`` normalizes to exactly
+    -3 dB instead (``alpha = sqrt(10^(3/(10 n)) - 1)``, 0.64229 for n = 2 against 0.64359 here): use
+    :class:`Filter` to reproduce models built with that block.
 
     Parameters
     ----------
@@ -745,7 +748,7 @@ class CriticalDamping(SISO):
     """
 
     n = Parameter(2, structural=True, description="Order of filter")
-    f = Parameter(1.0, unit="Hz", description="Cut-off frequency")
+    f = Parameter(1.0, unit="Hz", min=0.0, min_exclusive=True, description="Cut-off frequency")
     normalized = Parameter(True, structural=True, description="= true, if amplitude at f_cut is -3db, otherwise unmodified filter")
     initType = Parameter("NoInit", structural=True, description="Type of initialization")
     y_start = Parameter(0.0, description="Initial value of output")
@@ -780,6 +783,85 @@ class CriticalDamping(SISO):
                 self.initial_eq(self.der(x[i]), 0.0)
 
 
+class Filter(SISO):
+    """MSL ``Blocks.Continuous.Filter`` for ``analogFilter = "CriticalDamping"``, ``filterType = "LowPass"``.
+
+    ``order`` equal real poles ``r = -2 pi f_cut / alpha`` with ``alpha = sqrt(10^(3/(10 order)) - 1)``
+    if ``normalized`` (exactly -3 dB at ``f_cut``, MSL ``Internal.Filter.base.CriticalDamping``), else 1::
+
+        der(x[1]) = r (x[1] - u),   der(x[i]) = r (x[i] - x[i-1]),   y = gain x[order]
+
+    Other analog filters and filter types of MSL's block are not provided by this block (a
+    :class:`~vlvl.core.errors.ModelDefinitionError` says so); :class:`LowpassButterworth` and
+    :class:`CriticalDamping` cover the Butterworth low pass and MSL's CriticalDamping block.
+
+    Parameters
+    ----------
+    analogFilter : structural, ``"CriticalDamping"``
+    filterType : structural, ``"LowPass"``
+    order : structural int >= 1
+    f_cut : Hz
+        Cut-off frequency (> 0).
+    gain : 1
+        Gain (the DC gain of the low pass).
+    normalized : structural bool
+    init : structural, ``"SteadyState"`` (MSL default), ``"InitialState"``, ``"InitialOutput"`` or ``"NoInit"``
+    x_start : vector of size order; y_start
+    Variables
+    ---------
+    x : vector of size order
+        Filter states (the output of each first-order section).
+    """
+
+    analogFilter = Parameter("CriticalDamping", structural=True, description="Analog filter characteristics")  # noqa: N815
+    filterType = Parameter("LowPass", structural=True, description="Type of filter")  # noqa: N815
+    order = Parameter(2, structural=True, description="Order of filter")
+    f_cut = Parameter(1.0, unit="Hz", min=0.0, min_exclusive=True, description="Cut-off frequency")
+    gain = Parameter(1.0, description="Gain (= amplitude of frequency response at zero frequency)")
+    normalized = Parameter(True, structural=True, description="= true, if amplitude at f_cut = -3db")
+    init = Parameter("SteadyState", structural=True, description="Type of initialization")
+    y_start = Parameter(0.0, description="Initial value of output")
+
+    def __init__(self, x_start=None, **kw):
+        super().__init__(**kw)
+        for name, allowed in (("analogFilter", ("CriticalDamping",)), ("filterType", ("LowPass",))):
+            val = self.parameter_value(name)
+            if val not in allowed:
+                raise ModelDefinitionError(
+                    f"{self._path_or_class(name)} = {val!r}: this Filter implements {allowed[0]!r} only "
+                    f"(use LowpassButterworth or CriticalDamping for other low-pass filters)")
+        n = self.parameter_value("order")
+        if not isinstance(n, (int, np.integer)) or isinstance(n, bool) or n < 1:
+            raise ModelDefinitionError(f"{self._path_or_class('order')} = {n!r} must be an integer >= 1")
+        self.nn = int(n)
+        sized_parameter(self, "x_start", np.zeros(self.nn) if x_start is None else x_start,
+                        description="Initial or guess values of states")
+        sized_variable(self, "x", self.nn, description="Filter states")
+
+    @property
+    def alpha(self) -> float:
+        """Frequency correction factor of the normalized filter."""
+        return math.sqrt(10 ** (3 / (10 * self.nn)) - 1) if self.parameter_value("normalized") else 1.0
+
+    def equations(self):
+        init = _init(self, "init")
+        n = self.nn
+        r = -2 * math.pi * self.f_cut / self.alpha
+        x = self.x
+        self.eq(self.der(x[0]), r * (x[0] - self.u))
+        for i in range(1, n):
+            self.eq(self.der(x[i]), r * (x[i] - x[i - 1]))
+        self.eq(self.y, self.gain * x[n - 1])
+        if init == "SteadyState":
+            self.initial_eq(self.der(x), 0.0)
+        elif init == "InitialState":
+            self.initial_eq(x, self.x_start)
+        elif init == "InitialOutput":
+            self.initial_eq(self.y, self.y_start)
+            for i in range(n - 1):
+                self.initial_eq(self.der(x[i]), 0.0)
+
+
 class Notch(SISO):
     """Second order notch (band-stop) filter ``y = (s^2 + w0^2) / (s^2 + (w0/Q) s + w0^2) u``.
 
@@ -800,8 +882,8 @@ class Notch(SISO):
         Low-pass filtered input and its derivative.
     """
 
-    f0 = Parameter(1.0, unit="Hz", min=0.0, description="Notch frequency")
-    Q = Parameter(1.0, min=_SMALL, description="Quality factor")
+    f0 = Parameter(1.0, unit="Hz", min=0.0, min_exclusive=True, description="Notch frequency")
+    Q = Parameter(1.0, min=0.0, min_exclusive=True, description="Quality factor")
     initType = Parameter("NoInit", structural=True, description="Type of initialization")
     x1 = Variable(0.0, description="Low-pass filtered input")
     x2 = Variable(0.0, description="Derivative of x1")

@@ -8,44 +8,48 @@ from __future__ import annotations
 
 import casadi as ca
 
-from ..core import BooleanOutput, Integer, Parameter, RealInput, Variable
+from ..core import BooleanOutput, Integer, ModelDefinitionError, Parameter, RealInput, Variable
 from .interfaces import Block, DiscreteSISO
 
 
 class Sampler(DiscreteSISO):
-    """Sample and hold: ``y = u(t_k)`` for ``t_k <= time < t_k + samplePeriod``.
+    """Sample and hold: ``y = u(t_k)`` for ``t_k <= time < t_k + samplePeriod`` (MSL ``Discrete.Sampler``).
 
-    Samples at ``t_k = startTime + k samplePeriod`` (k = 0, 1, ...); the discrete counter
-    ``count`` gives the next sample time ``startTime + count samplePeriod``. The sample relation
-    is strict (``time > t_next``), so the sample at ``t_k`` is taken at the event just after
-    ``t_k`` (1e-12 s later), which also makes a sample at the initial time possible. Before the
-    first sample the output is ``y_start``. The simulation must start at or before ``startTime``.
+    As MSL's ``when {sampleTrigger, initial()}``, the input is sampled at the initial time (the
+    first output row is ``u(t_start)``) and at ``t_k = startTime + k samplePeriod`` (k = 0, 1, ...).
+    The discrete counter ``count`` gives the next sample time ``startTime + count samplePeriod``;
+    the sample relation is strict (``time > t_next``), so a sample instant is an event at which the
+    held value changes. Between the initial time and ``startTime`` the output holds ``u(t_start)``.
 
     Parameters
     ----------
-    samplePeriod : s; startTime : s; y_start.
+    samplePeriod : s; startTime : s
+    y_start
+        Start (guess) value of the held sample; the initial sample overrides it.
     Variables
     ---------
     ySample
-        Held sample (discrete). count : number of samples taken (discrete).
+        Held sample (discrete). count : number of periodic samples taken (discrete).
     """
 
-    y_start = Parameter(0.0, description="Output before the first sample")
+    y_start = Parameter(0.0, description="Start value of the held sample (replaced by the initial sample)")
     ySample = Variable(0.0, discrete=True, description="Held sample")
-    count = Integer(0, description="Number of samples taken")
+    count = Integer(0, description="Number of periodic samples taken")
 
     def __init__(self, **kw):
         super().__init__(**kw)
         y0 = self.parameter_value("y_start")
         if not isinstance(y0, (int, float)):
-            raise TypeError("Sampler: y_start must be a number (it is the start value of ySample)")
+            raise ModelDefinitionError(f"{self._path_or_class('y_start')}: must be a number (it is the start "
+                                       f"value of ySample), got {y0!r}")
         self.ySample = Variable(float(y0), discrete=True, description="Held sample")
 
     def equations(self):
         t_next = self.startTime + self.count * self.samplePeriod
-        self.when(self.time > t_next,
-                  self.assign(self.ySample, self.u),
-                  self.assign(self.count, self.pre(self.count) + 1))
+        self.when(self.time > t_next, self.assign(self.count, self.pre(self.count) + 1))
+        # sample at initialization (count = 0, MSL initial()) and whenever the counter advances
+        sample_now = ca.logic_or(self.count == 0, self.count != self.pre(self.count))
+        self.eq(self.ySample, ca.if_else(sample_now, self.u, self.pre(self.ySample)))
         self.eq(self.y, self.ySample)
 
 
@@ -78,7 +82,7 @@ class PWM(Block):
         ``T_start = startTime + count / f``. The simulation must start at or before ``startTime``.
     """
 
-    f = Parameter(1000.0, unit="Hz", min=1e-300, description="Switching frequency")
+    f = Parameter(1000.0, unit="Hz", min=0.0, min_exclusive=True, description="Switching frequency")
     startTime = Parameter(0.0, unit="s", description="Start time of the carrier")
     u = RealInput(description="Duty cycle (0..1)")
     y = BooleanOutput(description="Switching signal")

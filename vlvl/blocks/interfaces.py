@@ -152,7 +152,7 @@ class DiscreteBlock(Block):
     """Sampled block: ``samplePeriod`` and ``startTime`` of the first sample (MSL ``DiscreteBlock``)."""
 
     partial = True
-    samplePeriod = Parameter(0.1, unit="s", min=0.0, description="Sample period of component")
+    samplePeriod = Parameter(0.1, unit="s", min=0.0, min_exclusive=True, description="Sample period of component")
     startTime = Parameter(0.0, unit="s", description="First sample time instant")
 
 

@@ -110,7 +110,7 @@ class TimeTable(SignalSource):
     """
 
     extrapolation = Parameter("LastTwoPoints", structural=True, description="Extrapolation of data outside the definition range")
-    timeScale = Parameter(1.0, unit="s", min=1e-300, description="Time scale of first table column")
+    timeScale = Parameter(1.0, unit="s", min=0.0, min_exclusive=True, description="Time scale of first table column")
 
     def __init__(self, table=((0.0, 0.0), (1.0, 1.0)), **kw):
         super().__init__(**kw)
@@ -225,7 +225,7 @@ class Pulse(SignalSource):
 
     amplitude = Parameter(1.0, description="Amplitude of pulse")
     width = Parameter(50.0, min=0.0, max=100.0, description="Width of pulse in % of period")
-    period = Parameter(1.0, unit="s", min=1e-300, description="Time for one period")
+    period = Parameter(1.0, unit="s", min=0.0, min_exclusive=True, description="Time for one period")
     nperiod = Parameter(-1, structural=True, description="Number of periods (< 0 means infinite)")
     count = Integer(0, description="Period count")
 
@@ -278,7 +278,7 @@ class BooleanPulse(BooleanSO):
     """
 
     width = Parameter(50.0, min=0.0, max=100.0, description="Width of pulse in % of period")
-    period = Parameter(1.0, unit="s", min=1e-300, description="Time for one period")
+    period = Parameter(1.0, unit="s", min=0.0, min_exclusive=True, description="Time for one period")
     startTime = Parameter(0.0, unit="s", description="Time instant of first pulse")
     count = Integer(0, description="Period count")
 
@@ -306,7 +306,7 @@ class SampleTrigger(BooleanSO):
         Number of samples so far (discrete).
     """
 
-    period = Parameter(0.01, unit="s", min=1e-300, description="Sample period")
+    period = Parameter(0.01, unit="s", min=0.0, min_exclusive=True, description="Sample period")
     startTime = Parameter(0.0, unit="s", description="Time instant of first sample trigger")
     count = Integer(0, description="Number of samples taken")
 

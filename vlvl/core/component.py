@@ -13,8 +13,8 @@ from __future__ import annotations
 from typing import Any, Iterator
 
 from .connectors import BusSignal, Connector, Port, SignalConnector
-from .declarations import Declaration, Parameter, Ref, Start, Variable
-from .errors import ConnectError, ModelDefinitionError, ParameterError
+from .declarations import Declaration, Parameter, Ref, Start, Variable, numeric_array
+from .errors import ConnectError, MemberError, ModelDefinitionError, ParameterError
 
 
 def _collect(cls, kind) -> dict:
@@ -24,6 +24,16 @@ def _collect(cls, kind) -> dict:
             if isinstance(val, kind):
                 out[key] = val
     return out
+
+
+def _similar(a: str, b: str) -> bool:
+    """Cheap typo test: same length and one substitution, or one insertion/deletion."""
+    if abs(len(a) - len(b)) > 1 or min(len(a), len(b)) < 2:
+        return False
+    if len(a) == len(b):
+        return sum(x != y for x, y in zip(a, b)) == 1
+    short, long_ = sorted((a, b), key=len)
+    return any(long_[:k] + long_[k + 1:] == short for k in range(len(long_)))
 
 
 class ComponentArray(list):
@@ -127,6 +137,16 @@ class Component:
                 f"'{child.path}'; create a new instance for each use")
         if child is self or child in self._ancestors():
             raise ModelDefinitionError(f"{self._path_or_class(name)}: a component cannot contain itself")
+        old = self._children.get(name)
+        if old is not None and old is not child:
+            raise ModelDefinitionError(
+                f"{self._path_or_class(name)}: duplicate sub-component name '{name}' (already a "
+                f"{type(old).__name__}, now a {type(child).__name__}); give each sub-component its own name")
+        if name in self._ports or name in self._decls:
+            what = "port" if name in self._ports else f"declared {self._decls[name].kind}"
+            raise ModelDefinitionError(
+                f"{self._path_or_class(name)}: the sub-component name '{name}' is already a {what} of "
+                f"{type(self).__name__}; choose another name")
         child.__dict__["_parent"] = self
         child.__dict__["_name"] = name
         self._children[name] = child
@@ -174,7 +194,10 @@ class Component:
             return self._resolve(d["_decls"][key])
         if key in d.get("_ports", {}):
             return self._port_value(key)
-        raise AttributeError(f"{self._path_or_class()} ({type(self).__name__}) has no member '{key}'")
+        known = sorted(set(d.get("_decls", {})) | set(d.get("_ports", {})) | set(d.get("_children", {})))
+        close = [k for k in known if k.lower() == key.lower() or _similar(k, key)][:4]
+        raise MemberError(f"{self._path_or_class()} ({type(self).__name__}) has no member '{key}'"
+                          + (f"; did you mean {', '.join(close)}?" if close else ""))
 
     # ----------------------------------------------------------- declarations
     def _set_decl_value(self, decl: Declaration, value: Any):
@@ -182,7 +205,12 @@ class Component:
         if isinstance(decl, Parameter):
             self._param_values[decl.name] = decl.check_value(value, path)
         elif isinstance(decl, Variable):
-            self._starts[decl.name] = value if isinstance(value, Start) else Start(value, fixed=True)
+            st = value if isinstance(value, Start) else Start(value, fixed=True)
+            arr = numeric_array(st.value, f"{path} (start value)", ModelDefinitionError)
+            if arr.size != 1 and arr.shape != decl.shape:
+                raise ModelDefinitionError(f"{path}: start value of shape {arr.shape} for a variable of "
+                                           f"shape {decl.shape or 'scalar'}")
+            self._starts[decl.name] = st
         else:
             raise ModelDefinitionError(f"{path}: cannot set a value for a {decl.kind}")
 
@@ -233,6 +261,12 @@ class Component:
                 raise ConnectError(
                     f"{self._path_or_class()}: cannot connect {p.path}: its component is not part "
                     f"of {self._path_or_class()} (attach it as a sub-component first)")
+        seen = {}
+        for p in ports:
+            if id(p) in seen:
+                raise ConnectError(f"{self._path_or_class()}: connect() lists {p.path} twice; a port "
+                                   f"cannot be connected to itself")
+            seen[id(p)] = p
         first = ports[0]
         for p in ports[1:]:
             if not (first.compatible_with(p) and p.compatible_with(first)):
@@ -267,6 +301,17 @@ class Component:
     def initial_eq(self, lhs, rhs=0.0, description: str = ""):
         """Add an equation that holds at the initial time only (Modelica ``initial equation``)."""
         self._require_ctx().add_eq(self, lhs, rhs, description, initial=True)
+
+    def assert_(self, condition, message: str):
+        """Require ``condition`` (an expression of parameters) for every run: Modelica's ``assert``.
+
+        Checked on the parameter values of each run (defaults at compile time, overrides at
+        ``simulate``); a false condition raises :class:`~vlvl.core.errors.ParameterError` naming
+        this component and ``message``. Use it for conditions that involve several parameters
+        (an inertia tensor's triangle inequality, ``r_inner < r_outer``); single-parameter bounds
+        belong in the declaration (``min``, ``max``, ``min_exclusive``).
+        """
+        self._require_ctx().add_assert(self, condition, message)
 
     def der(self, expr):
         """Time derivative of a variable or expression."""

@@ -82,7 +82,13 @@ class Parameter(Declaration):
     unit : str
         Unit in SI notation (``"kg"``, ``"N.m/rad"``).
     min, max : float, optional
-        Bounds, checked on construction and at every override.
+        Bounds, checked on construction and at every override (inclusive unless
+        ``min_exclusive`` / ``max_exclusive``).
+    min_exclusive, max_exclusive : bool
+        Make a bound strict: quantities that physics makes strictly positive
+        (a mass, a length, a radius, a specific impulse) are declared
+        ``min=0.0, min_exclusive=True`` so that 0 is reported as the parameter's
+        fault, not later as a singular system.
     structural : bool
         Structural parameters change the equations (e.g. ``nSloshModes``) and
         are fixed when the component is built. Others stay symbolic and are
@@ -93,7 +99,7 @@ class Parameter(Declaration):
 
     def __init__(self, default: Any = None, *, unit: str = "", min: float | None = None,
                  max: float | None = None, description: str = "", structural: bool = False,
-                 shape=None):
+                 shape=None, min_exclusive: bool = False, max_exclusive: bool = False):
         if shape is None:
             shape = np.shape(default) if default is not None and not callable(default) \
                 and not isinstance(default, Ref) else ()
@@ -101,6 +107,8 @@ class Parameter(Declaration):
         self.default = default
         self.min = min
         self.max = max
+        self.min_exclusive = bool(min_exclusive)
+        self.max_exclusive = bool(max_exclusive)
         self.structural = structural
 
     def check_value(self, value, path: str):
@@ -112,15 +120,13 @@ class Parameter(Declaration):
                                  f"({self.description or 'required'})")
         if self.structural:
             return value
-        arr = np.asarray(value, dtype=float)
+        arr = numeric_array(value, path, ParameterError)
         if arr.shape != self.shape and not (self.shape == () and arr.size == 1):
-            raise ParameterError(f"{path}: expected shape {self.shape or 'scalar'}, got {arr.shape}")
-        if not np.all(np.isfinite(arr)):
-            raise ParameterError(f"{path}: value {value!r} is not finite")
-        if self.min is not None and np.any(arr < self.min):
-            raise ParameterError(f"{path} = {value!r} is below its minimum {self.min} {self.unit}".rstrip())
-        if self.max is not None and np.any(arr > self.max):
-            raise ParameterError(f"{path} = {value!r} is above its maximum {self.max} {self.unit}".rstrip())
+            raise ParameterError(f"{path}: expected shape {self.shape or 'scalar'}, got {arr.shape} "
+                                 f"(value {value!r})")
+        if self.shape == ():
+            arr = arr.reshape(())
+        check_bounds(arr, path, self.min, self.max, self.unit, self.min_exclusive, self.max_exclusive)
         return arr if arr.shape else float(arr)
 
 
@@ -229,3 +235,45 @@ def finite(x) -> bool:
         return math.isfinite(float(x))
     except (TypeError, ValueError):
         return False
+
+
+def numeric_array(value, path: str, error=ParameterError) -> np.ndarray:
+    """``value`` as a float array; strings, ``None``, ragged lists and non-finite entries raise ``error``.
+
+    ``path`` names the quantity in the message (a parameter, start value or input).
+    """
+    if value is None:
+        raise error(f"{path}: got None, expected a number")
+    if isinstance(value, (str, bytes)):
+        raise error(f"{path}: got the string {value!r}, expected a number")
+    if isinstance(value, dict):
+        raise error(f"{path}: got a dict, expected a number or an array")
+    try:
+        arr = np.asarray(value, dtype=float)
+    except (TypeError, ValueError) as exc:
+        raise error(f"{path}: {value!r} is not a number or a regular array of numbers ({exc})") from None
+    if not np.all(np.isfinite(arr)):
+        raise error(f"{path}: value {value!r} is not finite")
+    return arr
+
+
+def check_bounds(arr, path: str, lo, hi, unit: str = "", lo_exclusive: bool = False,
+                 hi_exclusive: bool = False, error=ParameterError):
+    """Raise ``error`` naming ``path`` if any element of ``arr`` is outside ``[lo, hi]`` (or the open bounds)."""
+    arr = np.asarray(arr, dtype=float)
+    u = f" {unit}" if unit else ""
+    if lo is not None and np.any(arr < lo):
+        raise error(f"{path} = {_show(arr)} is below its minimum {lo}{u}"
+                    + (f" (it must be greater than {lo})" if lo_exclusive else ""))
+    if lo is not None and lo_exclusive and np.any(arr == lo):
+        raise error(f"{path} = {_show(arr)} must be greater than {lo}{u} (exclusive minimum)")
+    if hi is not None and np.any(arr > hi):
+        raise error(f"{path} = {_show(arr)} is above its maximum {hi}{u}"
+                    + (f" (it must be less than {hi})" if hi_exclusive else ""))
+    if hi is not None and hi_exclusive and np.any(arr == hi):
+        raise error(f"{path} = {_show(arr)} must be less than {hi}{u} (exclusive maximum)")
+
+
+def _show(arr):
+    arr = np.asarray(arr)
+    return repr(float(arr)) if arr.size == 1 else np.array2string(arr, precision=6)

@@ -15,6 +15,13 @@ class ModelDefinitionError(VlvlError):
     """A component, port, parameter or variable is declared or used wrongly."""
 
 
+class MemberError(ModelDefinitionError, AttributeError):
+    """A component has no member of that name (a typo in ``__init__`` or ``equations()``).
+
+    Also an :class:`AttributeError`, so ``hasattr``/``getattr(obj, name, default)`` keep working.
+    """
+
+
 class ConnectError(ModelDefinitionError):
     """A ``connect`` statement joins incompatible ports or breaks causality."""
 
@@ -25,6 +32,14 @@ class SlotError(ModelDefinitionError):
 
 class ParameterError(ModelDefinitionError):
     """A parameter value is missing, of the wrong shape or out of its bounds."""
+
+
+class ArgumentError(VlvlError, ValueError):
+    """An argument of an entry point (``simulate``, ``compile``, exports) is of the wrong type or value."""
+
+
+class OutputPathError(VlvlError, OSError):
+    """An output file (CSV, MCAP, FMU, plots) cannot be written where asked."""
 
 
 class StructuralError(VlvlError):
@@ -48,3 +63,42 @@ class SimulationError(VlvlError):
 
 class ZenoError(SimulationError):
     """Events accumulate (chattering): too many events in a vanishing time window."""
+
+
+def open_output(path, mode: str = "w", *, what: str = "output file", **kw):
+    """``open(path, mode)`` for writing; an unwritable path raises :class:`OutputPathError` naming it."""
+    import os
+    from pathlib import Path
+    target = Path(os.fspath(path))
+    if target.is_dir():
+        raise OutputPathError(f"cannot write the {what} '{target}': it is a directory")
+    parent = target.parent if str(target.parent) else Path(".")
+    if not parent.is_dir():
+        raise OutputPathError(f"cannot write the {what} '{target}': folder '{parent}' does not exist")
+    try:
+        return open(target, mode, **kw)  # noqa: SIM115 - returned to the caller's with-block
+    except OSError as exc:
+        raise OutputPathError(f"cannot write the {what} '{target}': {exc.strerror or exc}") from exc
+
+
+def check_writable(path, *, what: str = "output file", folder: bool = False):
+    """Raise :class:`OutputPathError` unless ``path`` (a file, or a folder if ``folder``) can be written."""
+    import os
+    from pathlib import Path
+    target = Path(os.fspath(path))
+    if folder:
+        probe = target
+        while not probe.exists() and probe != probe.parent:
+            probe = probe.parent
+        if probe.exists() and not probe.is_dir():
+            raise OutputPathError(f"cannot write the {what} '{target}': '{probe}' is a file, not a folder")
+        if not os.access(probe, os.W_OK | os.X_OK):
+            raise OutputPathError(f"cannot write the {what} '{target}': '{probe}' is not writable")
+        return
+    if target.is_dir():
+        raise OutputPathError(f"cannot write the {what} '{target}': it is a directory")
+    parent = target.parent if str(target.parent) else Path(".")
+    if not parent.is_dir():
+        raise OutputPathError(f"cannot write the {what} '{target}': folder '{parent}' does not exist")
+    if not os.access(parent, os.W_OK | os.X_OK) or (target.exists() and not os.access(target, os.W_OK)):
+        raise OutputPathError(f"cannot write the {what} '{target}': permission denied")

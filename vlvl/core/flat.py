@@ -45,6 +45,17 @@ class FlatParam:
     min: float | None = None
     max: float | None = None
     component: str = ""
+    min_exclusive: bool = False
+    max_exclusive: bool = False
+
+
+@dataclass
+class FlatAssert:
+    """A condition on parameters that must hold for every run (Modelica ``assert``)."""
+
+    condition: ca.SX
+    message: str
+    component: str
 
 
 @dataclass
@@ -101,6 +112,7 @@ class FlatDAE:
     outputs: list[str] = field(default_factory=list)
     components: dict = field(default_factory=dict)  # path -> class name
     bound_parameters: dict = field(default_factory=dict)  # path -> expression of free parameters
+    assertions: list[FlatAssert] = field(default_factory=list)  # parameter conditions (Modelica assert)
 
     def var(self, name: str) -> FlatVar:
         for v in self.variables:

@@ -20,8 +20,33 @@ import casadi as ca
 from .component import Component
 from .connectors import Bus, BusSignal, Connector, SignalConnector, SignalElement
 from .declarations import Binding, Parameter, Ref, Start, Variable, element_names
-from .errors import ConnectError, ModelDefinitionError, ParameterError
-from .flat import DiscreteEq, FlatDAE, FlatEq, FlatParam, FlatVar, WhenClause
+from .errors import ConnectError, ModelDefinitionError, ParameterError, VlvlError
+from .flat import DiscreteEq, FlatAssert, FlatDAE, FlatEq, FlatParam, FlatVar, WhenClause
+
+_COMPARISONS = (ca.OP_EQ, ca.OP_NE, ca.OP_LT, ca.OP_LE, ca.OP_AND, ca.OP_OR, ca.OP_NOT)
+
+
+def _is_comparison(x) -> bool:
+    """True for a Python/NumPy bool or an SX whose elements are comparisons or logic operations."""
+    if isinstance(x, (bool, np.bool_)):
+        return True
+    if isinstance(x, np.ndarray) and x.dtype == bool:
+        return True
+    if isinstance(x, ca.SX) and x.numel():
+        return any(x[k].is_op(op) for k in range(x.numel()) for op in _COMPARISONS
+                   if not x[k].is_symbolic() and not x[k].is_constant())
+    return False
+
+
+def _user_code(comp, what: str, fn):
+    """Run user code (``equations()``, a binding) turning a raw Python exception into a vlvl error."""
+    try:
+        return fn()
+    except VlvlError:
+        raise
+    except Exception as exc:  # noqa: BLE001 - any user error gets the component path
+        raise ModelDefinitionError(f"{comp._path_or_class()} ({type(comp).__name__}): {what} raised "
+                                   f"{type(exc).__name__}: {exc}") from exc
 
 
 def make_symbol(name: str, shape: tuple):
@@ -219,7 +244,17 @@ class FlattenContext:
 
     def add_eq(self, comp, lhs, rhs, description, initial=False):
         path = comp.path
-        lhs, rhs = to_sx(lhs), to_sx(rhs)
+        if _is_comparison(lhs) or (isinstance(rhs, (bool, np.bool_)) and not isinstance(lhs, ca.SX)):
+            raise ModelDefinitionError(
+                f"{comp._path_or_class()}: eq() got a comparison ({lhs}) as its left side; an equation "
+                f"is written eq(lhs, rhs), not eq(lhs == rhs)" + (f" ({description})" if description else ""))
+        try:
+            lhs, rhs = to_sx(lhs), to_sx(rhs)
+        except ModelDefinitionError as exc:
+            raise ModelDefinitionError(f"{comp._path_or_class()}: eq(): {exc}") from None
+        except (TypeError, ValueError) as exc:
+            raise ModelDefinitionError(f"{comp._path_or_class()}: eq() sides must be expressions of "
+                                       f"symbols and numbers ({exc})") from None
         if rhs.numel() == 1 and lhs.numel() > 1:
             rhs = ca.repmat(rhs, lhs.shape[0], lhs.shape[1])
         if lhs.numel() == 1 and rhs.numel() > 1:
@@ -238,6 +273,16 @@ class FlattenContext:
                 self.flat.discrete_equations.append(DiscreteEq(left.name(), right, path, description))
             else:
                 self.flat.equations.append(FlatEq(left - right, path, description))
+
+    def add_assert(self, comp, condition, message):
+        cond = to_sx(condition)
+        if cond.numel() != 1:
+            raise ModelDefinitionError(f"{comp._path_or_class()}: assert_() condition must be scalar")
+        bad = [s.name() for s in ca.symvar(cond) if s.name() not in self.params]
+        if bad:
+            raise ModelDefinitionError(f"{comp._path_or_class()}: assert_() condition may only use parameters, "
+                                       f"it uses {', '.join(bad[:3])}")
+        self.flat.assertions.append(FlatAssert(cond, str(message), comp.path))
 
     def add_when(self, comp, condition, actions, description):
         cond = to_sx(condition)
@@ -316,7 +361,8 @@ def flatten(root: Component) -> FlatDAE:
             vals = np.broadcast_to(np.asarray(val, dtype=float), decl.shape).reshape(-1, order="F")
             for n, s, v in zip(names, elems, vals):
                 flat.parameters.append(FlatParam(n, s, float(v), decl.unit, decl.description,
-                                                 decl.min, decl.max, comp.path))
+                                                 decl.min, decl.max, comp.path,
+                                                 decl.min_exclusive, decl.max_exclusive))
                 param_names.add(n)
             syms[id(comp)][key] = value
 
@@ -396,7 +442,7 @@ def flatten(root: Component) -> FlatDAE:
         for c in comps:
             c.__dict__["_syms"] = syms[id(c)]
         try:
-            return to_sx(fn())
+            return to_sx(_user_code(comp, f"the binding of parameter '{key}'", fn))
         finally:
             for c in comps:
                 c.__dict__["_syms"] = None
@@ -417,7 +463,7 @@ def flatten(root: Component) -> FlatDAE:
         for c in comps:
             c.__dict__["_ctx"] = ctx
             try:
-                c.equations()
+                _user_code(c, "equations()", c.equations)
             finally:
                 c.__dict__["_ctx"] = None
         _connection_equations(root, comps, groups, objs, bus_values, flat, syms)

@@ -14,6 +14,7 @@ import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
+from .declarations import numeric_array
 from .errors import InitializationError
 
 
@@ -35,9 +36,14 @@ def start_vector(model, start: dict | None):
         if u.start is not None:
             w0[k] = u.start
         fixed[k] = bool(u.fixed)
+    if start is not None and not hasattr(start, "items"):
+        raise InitializationError(f"start must be a dict of dotted variable paths to values, got "
+                                  f"{type(start).__name__}")
     for key, val in (start or {}).items():
+        if not isinstance(key, str):
+            raise InitializationError(f"start: keys are dotted variable paths (str), got {key!r}")
         targets = _start_targets(model, key, index)
-        vals = np.ravel(np.asarray(val, dtype=float))
+        vals = np.ravel(numeric_array(val, f"start['{key}']", InitializationError), order="F")
         if vals.size not in (1, len(targets)):
             raise InitializationError(f"start['{key}']: expected {len(targets)} values, got {vals.size}")
         for (k, scale), v in zip(targets, np.broadcast_to(vals, (len(targets),))):
@@ -88,7 +94,17 @@ def solve_initial(model, p, d, u, t0, w_start, fixed, max_iter=60, tol=1e-10):
             bad = np.flatnonzero(~np.isfinite(F))[:5]
             raise InitializationError("initial equations evaluate to NaN/inf: " + "; ".join(
                 _eq_label(model, i) for i in bad))
-        J = sp.vstack([_sparse(model.f_jac(w, p, d, u, t0)), _sparse(model.f_init_jac(w, p, d, u, t0))]).tocsc()
+        J = sp.vstack([_sparse(model.f_jac(w, p, d, u, t0)), _sparse(model.f_init_jac(w, p, d, u, t0))]).tocsr()
+        bad_jac = ~np.isfinite(J.data)
+        if bad_jac.any():
+            # a derivative undefined at this point (a kink or cusp the equations pass through):
+            # take the zero subgradient instead of letting NaN poison the Newton step
+            rows = np.repeat(np.arange(J.shape[0]), np.diff(J.indptr))[bad_jac]
+            nonfinite_rows = sorted(set(rows.tolist()))
+            J.data[bad_jac] = 0.0
+        else:
+            nonfinite_rows = []
+        J = J.tocsc()
         # each residual is measured against the size of its terms: |J_ij| * max(|w_j|, nominal_j)
         mag = sp.diags(np.maximum(np.abs(w), nominal)) if w.size else sp.eye(0)
         scale_rows = np.asarray(abs(J @ mag).max(axis=1).todense()).ravel() if J.shape[1] else np.ones(F.size)
@@ -137,6 +153,18 @@ def solve_initial(model, p, d, u, t0, w_start, fixed, max_iter=60, tol=1e-10):
             if np.all(np.isfinite(Ft)) and np.linalg.norm(Ft / scale_rows) < (1 - 1e-4 * step) * base + 1e-300:
                 break
             step *= 0.5
+        if not np.all(np.isfinite(Ft)):
+            # never step to a point where the equations are not defined: report where that happens
+            bad = np.flatnonzero(~np.isfinite(Ft))[:5]
+            moved = [red.unknowns[k].name for k in free[np.argsort(-np.abs(dw))[:5]]] if dw.size else []
+            raise InitializationError(
+                "no consistent initial point: every Newton step leads to equations that evaluate to NaN/inf: "
+                + "; ".join(_eq_label(model, i) for i in bad)
+                + (f"\n  derivatives undefined at the start point in: "
+                   + "; ".join(_eq_label(model, i) for i in nonfinite_rows[:5]) if nonfinite_rows else "")
+                + (f"\n  unknowns moved most by the step: {', '.join(moved)}" if moved else "")
+                + "\n  hint: check start values and parameters that make a square root, a division or a "
+                  "logarithm undefined")
         w = wt
     F = np.concatenate([np.asarray(model.f_res(w, p, d, u, t0)).ravel(),
                         np.asarray(model.f_init_eq(w, p, d, u, t0)).ravel()])
@@ -158,7 +186,19 @@ def _stalled(trial, message):
 
 
 def _eq_label(model, i):
+    """``component: description`` of equation ``i``; without a description, the quantities it involves
+    (and parameters at zero, the usual reason for a division by zero) rather than a raw expression."""
+    import casadi as ca
     n = len(model.reduced.equations)
-    if i < n:
-        return model.reduced.equations[i].label()
-    return model.flat.initial_equations[i - n].label()
+    eq = model.reduced.equations[i] if i < n else model.flat.initial_equations[i - n]
+    if eq.description:
+        return eq.label()
+    names = [s.name() for s in ca.symvar(eq.res)]
+    pnames = set(model.layout.p_names)
+    values = dict(zip(model.layout.p_names, model.layout.p_values))
+    quantities = [nm for nm in names if nm not in pnames and "#" not in nm][:4]
+    zero = [nm for nm in names if nm in pnames and values.get(nm) == 0.0][:3]
+    text = f"{eq.component or '(root)'}: equation in {', '.join(quantities) or 'parameters only'}"
+    if zero:
+        text += " (parameters at 0: " + ", ".join(zero) + ")"
+    return text

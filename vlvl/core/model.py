@@ -11,10 +11,14 @@ from __future__ import annotations
 from collections import namedtuple
 from dataclasses import dataclass, field
 
+import numbers
+from collections.abc import Mapping
+
 import casadi as ca
 import numpy as np
 
-from .errors import ModelDefinitionError, ParameterError
+from .declarations import check_bounds, numeric_array
+from .errors import ArgumentError, ModelDefinitionError, ParameterError, check_writable
 
 VariableInfo = namedtuple("VariableInfo", "name kind unit description")
 
@@ -185,6 +189,10 @@ class Model:
             not ca.depends_on(g[k], W) for k in range(g.numel())], dtype=bool) if g.numel() else np.zeros(0, bool)
         self._build_event_function(discrete_order)
         self._build_outputs(input_expr, all_names)
+        asserts = list(getattr(flat, "assertions", []))
+        self._assertions = asserts
+        self.f_assert = ca.Function("assertions", [P], [_vcat([a.condition for a in asserts])], ["p"], ["ok"])
+        self.check_parameters(L.p_values)
 
     def _build_event_function(self, discrete_order):
         L, flat, red = self.layout, self.flat, self.reduced
@@ -218,10 +226,12 @@ class Model:
         for deq in discrete_order:
             k = idx_dv[deq.target]
             e = deq.expr
-            if pre_map is not None:
-                e = ca.substitute(e, pre_map[0], ca.vertcat(*dv_cur))
+            # current values first (those computed before this equation), then pre(): pre(x) stays
+            # the value before this event iteration even where x was just assigned
             if cur_syms is not None:
                 e = ca.substitute(e, cur_syms, ca.vertcat(*dv_new))
+            if pre_map is not None:
+                e = ca.substitute(e, pre_map[0], ca.vertcat(*dv_cur))
             dv_new[k] = e
         self.discrete_defined = {d.target for d in discrete_order}
         args = [W, L.P, L.D, L.U, L.t]
@@ -238,10 +248,19 @@ class Model:
                 raise ModelDefinitionError(f"{component}: reinit({target}) is not possible: the variable "
                                            f"is fixed by {expr}")
             scale = float(ca.DM(ca.jacobian(expr, syms[0])))
-            return idx_w[syms[0].name()], scale
+            return self._reinit_checked(idx_w[syms[0].name()], target, component), scale
         if sym_name not in idx_w:
             raise ModelDefinitionError(f"{component}: reinit({target}): not a continuous unknown")
-        return idx_w[sym_name], 1.0
+        return self._reinit_checked(idx_w[sym_name], target, component), 1.0
+
+    def _reinit_checked(self, k, target, component):
+        """A reinit target must be a state candidate (appear differentiated), never an algebraic unknown."""
+        if self.reduced.var_deriv[k] < 0:
+            raise ModelDefinitionError(
+                f"{component or '(root)'}: reinit({target}) targets an algebraic variable (it never appears "
+                f"under der()); only states can be reinitialized, its value would be recomputed from the "
+                f"equations right after the event")
+        return k
 
     def _build_outputs(self, input_expr, all_names):
         L, red = self.layout, self.reduced
@@ -484,13 +503,20 @@ class Model:
         return f"<vlvl.Model {self.name}: {len(self.states())} states, {len(self.reduced.equations)} equations>"
 
     def parameter_vector(self, params: dict | None) -> np.ndarray:
-        """Default parameter values with overrides by dotted path; bounds are checked."""
+        """Default parameter values with overrides by dotted path; bounds and assertions are checked."""
         p = self.layout.p_values.copy()
+        if params is None:
+            return p
+        if not isinstance(params, Mapping):
+            raise ParameterError(f"params must be a dict of dotted parameter paths to values, got "
+                                 f"{type(params).__name__} {params!r:.60}")
         if not params:
             return p
         index = {n: k for k, n in enumerate(self.layout.p_names)}
         info = {fp.name: fp for fp in self.flat.parameters}
         for key, val in params.items():
+            if not isinstance(key, str):
+                raise ParameterError(f"params: keys are dotted parameter paths (str), got {key!r}")
             keys = [key] if key in index else [n for n in index if n.startswith(key + "[")]
             if not keys:
                 if key in self.flat.bound_parameters:
@@ -499,18 +525,119 @@ class Model:
                 raise ParameterError(f"unknown parameter '{key}'" +
                                      (f"; did you mean {', '.join(close)}?" if close else "") +
                                      " (structural parameters need a new compile)")
-            vals = np.broadcast_to(np.asarray(val, dtype=float), (len(keys),)) if len(keys) > 1 \
-                else [float(val)]
+            arr = numeric_array(val, f"parameter '{key}'", ParameterError).ravel(order="F")
+            if arr.size != len(keys) and not (arr.size == 1 and len(keys) > 1):
+                raise ParameterError(f"parameter '{key}': expected {len(keys)} value(s), got {arr.size}")
+            vals = np.broadcast_to(arr, (len(keys),))
             for n, v in zip(keys, vals):
                 fp = info[n]
-                if not np.isfinite(v):
-                    raise ParameterError(f"parameter '{n}' = {v} is not finite")
-                if fp.min is not None and v < fp.min:
-                    raise ParameterError(f"parameter '{n}' = {v} is below its minimum {fp.min} {fp.unit}")
-                if fp.max is not None and v > fp.max:
-                    raise ParameterError(f"parameter '{n}' = {v} is above its maximum {fp.max} {fp.unit}")
+                check_bounds(v, f"parameter '{n}'", fp.min, fp.max, fp.unit,
+                             getattr(fp, "min_exclusive", False), getattr(fp, "max_exclusive", False))
                 p[index[n]] = v
+        self.check_parameters(p)
         return p
+
+    def check_parameters(self, p) -> None:
+        """Evaluate the components' parameter assertions (``Component.assert_``) on ``p``."""
+        if not self._assertions:
+            return
+        ok = np.asarray(self.f_assert(p)).ravel()
+        values = dict(zip(self.layout.p_names, np.asarray(p, dtype=float)))
+        for a, v in zip(self._assertions, ok):
+            if not (np.isfinite(v) and v != 0):
+                used = [s.name() for s in ca.symvar(a.condition)][:8]
+                shown = ", ".join(f"{n} = {values[n]:.6g}" for n in used if n in values)
+                raise ParameterError(f"{a.component or '(root)'}: {a.message}" + (f" ({shown})" if shown else ""))
+
+    # ------------------------------------------------------------ run arguments
+    MAX_OUTPUT_ROWS = 50_000_000
+    MAX_OUTPUT_BYTES = 8 * 2 ** 30
+
+    def check_run_arguments(self, *, t_start, t_end, dt_out, rtol, atol, detect_dt=None, max_events=100000,
+                            chunk=256, params=None, start=None, inputs=None):
+        """Validate the arguments of a run before anything is allocated or integrated.
+
+        Raises :class:`~vlvl.core.errors.ArgumentError` (times, grid, tolerances),
+        :class:`~vlvl.core.errors.ParameterError` (``params``), an ``InitializationError`` (``start``)
+        or an ``InputError`` (``inputs``), each naming the argument and what is wrong.
+        """
+        t0 = _real("t_start", t_start)
+        t1 = _real("t_end", t_end)
+        if not t1 > t0:
+            raise ArgumentError(f"simulate(): t_end ({t1:g} s) must be greater than t_start ({t0:g} s)")
+        span = t1 - t0
+        if dt_out is not None:
+            dt = _real("dt_out", dt_out, positive=True)
+            rows = span / dt + 1
+            width = len(getattr(self, "output_names", ())) + 1
+            if rows > self.MAX_OUTPUT_ROWS or rows * width * 8 > self.MAX_OUTPUT_BYTES:
+                raise ArgumentError(
+                    f"simulate(): dt_out = {dt:g} s over {span:g} s asks for {rows:.3g} output rows of "
+                    f"{width} values ({rows * width * 8 / 2 ** 30:.3g} GiB); the limit is "
+                    f"{self.MAX_OUTPUT_ROWS:.3g} rows and {self.MAX_OUTPUT_BYTES / 2 ** 30:g} GiB: use a larger dt_out")
+        if detect_dt is not None:
+            dd = _real("detect_dt", detect_dt, positive=True)
+            if span / dd > 1e9:
+                raise ArgumentError(f"simulate(): detect_dt = {dd:g} s gives {span / dd:.3g} detection points "
+                                    f"over {span:g} s; use a larger detect_dt")
+        r = _real("rtol", rtol, positive=True)
+        if r >= 1.0:
+            raise ArgumentError(f"simulate(): rtol = {r:g} must be below 1 (a relative tolerance, e.g. 1e-6)")
+        _real("atol", atol, positive=True)
+        _integer("max_events", max_events, minimum=0)
+        _integer("chunk", chunk, minimum=1)
+        p = self.parameter_vector(params)
+        if start is not None:
+            if not isinstance(start, Mapping):
+                raise ArgumentError(f"start must be a dict of dotted variable paths to values, got "
+                                    f"{type(start).__name__}")
+            from .initialization import start_vector
+            start_vector(self, start)
+        self._check_inputs(inputs)
+        return p
+
+    def _check_inputs(self, inputs):
+        from .inputs import InputError
+        if inputs is None:
+            return
+        if not isinstance(inputs, Mapping):
+            raise InputError(f"inputs must be a dict of input names to values, got {type(inputs).__name__}")
+        exact = {name for name, *_ in self.layout.inputs}
+        dims = {}
+        for name in exact:
+            if "[" in name:
+                base = name.split("[", 1)[0]
+                dims[base] = dims.get(base, 0) + 1
+        for key, spec in inputs.items():
+            if not isinstance(key, str):
+                raise InputError(f"inputs: keys are input names (str), got {key!r}")
+            if key in exact:
+                n = 1
+            elif key in dims:
+                n = dims[key]
+            else:
+                continue    # unknown names are reported with the model's inputs by the run itself
+            where = f"input '{key}'"
+            if callable(spec):
+                continue
+            if isinstance(spec, tuple):
+                if len(spec) != 2:
+                    raise InputError(f"{where}: a table is a (times, values) pair, got a tuple of {len(spec)}")
+                tt = numeric_array(spec[0], f"{where} (table times)", InputError)
+                vv = numeric_array(spec[1], f"{where} (table values)", InputError)
+                if tt.ndim != 1 or tt.size == 0:
+                    raise InputError(f"{where}: table times must be a non-empty 1-D array, got shape {tt.shape}")
+                want = (tt.size,) if n == 1 else (tt.size, n)
+                if vv.shape != want and not (n == 1 and vv.shape == (tt.size, 1)):
+                    raise InputError(f"{where}: table values of shape {vv.shape} for {tt.size} times; "
+                                     f"expected {want}")
+                if np.any(np.diff(tt) < 0):
+                    raise InputError(f"{where}: table times must be non-decreasing")
+                continue
+            arr = numeric_array(spec, where, InputError)
+            if arr.size != n:
+                raise InputError(f"{where}: expected {'a number' if n == 1 else f'{n} values'}, a callable "
+                                 f"of t or a (times, values) tuple; got {arr.size} value(s)")
 
     def simulate(self, t_end: float = 1.0, dt_out: float | None = None, *, inputs=None, params=None,
                  start=None, t_start: float = 0.0, rtol: float = 1e-8, atol: float = 1e-10,
@@ -533,6 +660,9 @@ class Model:
             Spacing of zero-crossing checks (default ``dt_out``, at most 1/100 of the span).
         """
         from .simulator import Simulation
+        self.check_run_arguments(t_start=t_start, t_end=t_end, dt_out=dt_out, rtol=rtol, atol=atol,
+                                 detect_dt=detect_dt, max_events=max_events, chunk=chunk, params=params,
+                                 start=start, inputs=inputs)
         sim = Simulation(self, t_start=t_start, t_end=t_end, dt_out=dt_out, inputs=inputs, params=params,
                          start=start, rtol=rtol, atol=atol, progress=progress, max_events=max_events,
                          event_rows=event_rows, detect_dt=detect_dt, chunk=chunk)
@@ -544,4 +674,28 @@ class Model:
         Implemented in :mod:`vlvl.apps.fmu` (imported lazily: the apps layer sits above core).
         """
         from ..apps.fmu import export_fmu
+        check_writable(path, what="FMU")
         return export_fmu(self, path, fmi_version=fmi_version, kind=kind, **options)
+
+
+def _real(name, value, positive=False) -> float:
+    """A finite real argument (not a bool or a string); ``positive``: strictly greater than 0."""
+    if isinstance(value, bool) or not isinstance(value, (numbers.Real, np.floating, np.integer)):
+        raise ArgumentError(f"simulate(): {name} must be a number, got {type(value).__name__} {value!r:.40}")
+    v = float(value)
+    if not np.isfinite(v):
+        raise ArgumentError(f"simulate(): {name} = {v} is not finite")
+    if positive and v <= 0:
+        raise ArgumentError(f"simulate(): {name} = {v:g} must be positive")
+    return v
+
+
+def _integer(name, value, minimum=0) -> int:
+    if isinstance(value, bool) or not isinstance(value, (numbers.Integral, np.integer)):
+        if isinstance(value, (float, np.floating)) and np.isfinite(value) and float(value).is_integer():
+            value = int(value)
+        else:
+            raise ArgumentError(f"simulate(): {name} must be an integer, got {value!r:.40}")
+    if value < minimum:
+        raise ArgumentError(f"simulate(): {name} = {value} must be at least {minimum}")
+    return int(value)

@@ -16,6 +16,7 @@ from .errors import ModelDefinitionError, StructuralError
 from .flatten import flatten
 from .index_reduction import reduce_index
 from .relations import RelationExtractor
+from .singular import guard_singular
 from .structure import check_balance, incidence
 from .model import Model, SymbolLayout
 
@@ -128,6 +129,10 @@ def compile(component, *, name: str | None = None, codegen: bool = False) -> Mod
     for w, c in zip(flat.whens, conds):
         w.condition = c if c is not None else ca.SX(0.0)
     flat.relations = rx.relations
+    # finite derivatives of sqrt/atan2 at their singular points (a magnitude that starts at zero)
+    guarded = guard_singular([e.res for e in flat.equations] + [e.res for e in flat.initial_equations])
+    for e, g in zip(flat.equations + flat.initial_equations, guarded):
+        e.res = g
     timings["relations"] = _time.perf_counter() - tstage
 
     # ---- alias elimination

@@ -6,7 +6,7 @@ import re
 
 import numpy as np
 
-from .errors import VlvlError
+from .errors import VlvlError, open_output
 
 
 class Result:
@@ -95,7 +95,7 @@ class Result:
         """Write ``time`` and the chosen variables (default: all) to a CSV file."""
         names = list(names) if names is not None else self._names
         cols = [self[n] for n in names]
-        with open(path, "w", newline="") as fh:
+        with open_output(path, "w", what="CSV file", newline="") as fh:
             w = csv.writer(fh)
             w.writerow(["time"] + names)
             for k in range(len(self.t)):

@@ -2,7 +2,8 @@
 parts, joints, forces and sensors. Formulation and measurements: ``docs/multibody.md``."""
 from .frames import Frame, Frame_a, Frame_b, Frame_resolve
 from .world import World
-from .parts import Body, BodyBox, BodyCylinder, BodyShape, CustomBody, Fixed, FixedRotation, FixedTranslation
+from .parts import (Body, BodyBox, BodyCylinder, BodyShape, CustomBody, Fixed, FixedRotation, FixedTranslation,
+                    Mounting1D)
 from .joints import (CutJoint, FreeMotion, JointRRP, JointSSP, JointUSP, Prismatic, Revolute, Spherical,
                      Universal, UniversalSpherical)
 from .forces import Damper, ForceAndTorque, Spring, SpringDamper, VectorConstant, WorldForce, WorldTorque
@@ -10,7 +11,7 @@ from .sensors import (AbsoluteAngularVelocity, AbsolutePosition, AbsoluteQuatern
                       RelativeAngularVelocity, RelativePosition, RelativeVelocity)
 
 __all__ = ["Frame", "Frame_a", "Frame_b", "Frame_resolve", "World", "Body", "BodyBox", "BodyCylinder",
-           "BodyShape", "CustomBody", "Fixed", "FixedRotation", "FixedTranslation", "FreeMotion",
+           "BodyShape", "CustomBody", "Fixed", "FixedRotation", "FixedTranslation", "Mounting1D", "FreeMotion",
            "Prismatic", "Revolute", "Spherical", "Universal", "CutJoint", "JointRRP", "JointSSP", "JointUSP",
            "UniversalSpherical", "Damper", "ForceAndTorque", "Spring", "SpringDamper", "VectorConstant",
            "WorldForce", "WorldTorque", "AbsoluteAngularVelocity", "AbsolutePosition", "AbsoluteQuaternion",

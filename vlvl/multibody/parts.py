@@ -1,5 +1,5 @@
 """Rigid parts: Fixed, FixedTranslation, FixedRotation, Body, BodyShape, BodyBox, BodyCylinder,
-CustomBody (mass properties from signals) (MSL ``MultiBody.Parts``)."""
+CustomBody (mass properties from signals), Mounting1D (MSL ``MultiBody.Parts``)."""
 from __future__ import annotations
 
 import math
@@ -7,7 +7,8 @@ import math
 import casadi as ca
 import numpy as np
 
-from ..core import Component, Outer, Parameter, Port, RealInput, Start, Variable
+from ..core import Component, ModelDefinitionError, Outer, Parameter, Port, RealInput, Start, Variable
+from ..mechanics.rotational import Flange as RotFlange
 from .frames import (Frame_a, Frame_b, axes_rotations, fixed_kinematics, from_nxy, planar_rotation, propagate,
                      quaternion_kinematics, set_kinematics, to_Q_numeric, to_Q_smooth, transmit_forces)
 from .world import World
@@ -91,6 +92,28 @@ def _inertia(c):
     return ca.vertcat(ca.horzcat(c.I_11, c.I_21, c.I_31),
                       ca.horzcat(c.I_21, c.I_22, c.I_32),
                       ca.horzcat(c.I_31, c.I_32, c.I_33))
+
+
+def inertia_admissible(I, rtol: float = 1e-9):
+    """Condition (an SX/DM Boolean expression) that ``I`` is the inertia tensor of a mass distribution.
+
+    A tensor about the centre of mass is realizable iff ``S = tr(I)/2 * E - I`` (the second moment
+    ``int r r^T dm``) is positive semi-definite: then every principal moment is non-negative and the
+    principal moments satisfy the triangle inequality ``I_a + I_b >= I_c``. Checked by the principal
+    minors of ``S`` with a relative tolerance ``rtol`` (a thin rod, a flat plate and a point mass are
+    admissible limits).
+    """
+    tr = I[0, 0] + I[1, 1] + I[2, 2]
+    S = 0.5 * tr * ca.DM.eye(3) - I
+    scale = ca.fmax(tr, 1e-300)
+    c = [S[k, k] >= -rtol * scale for k in range(3)]                 # 1x1 principal minors ~ tr
+    for i, j in ((0, 1), (0, 2), (1, 2)):                               # 2x2 ~ tr^2
+        c.append(S[i, i] * S[j, j] - S[i, j] * S[j, i] >= -rtol * scale ** 2)
+    c.append(ca.det(S) >= -rtol * scale ** 3)                           # 3x3 ~ tr^3
+    ok = c[0]
+    for ci in c[1:]:
+        ok = ca.logic_and(ok, ci)
+    return ok
 
 
 def newton_euler(comp, frame, m, r_CM, I, g_0, a_0, w, z):
@@ -206,7 +229,12 @@ class Body(Component):
             self.eq(self.z_a, fa.z)
             if self.quaternion_output:
                 self.eq(self.Q, to_Q_smooth(fa.R))
-        newton_euler(self, fa, self.m, self.r_CM, self.inertia(), self.world.gravity_acceleration(),
+        I = self.inertia()
+        self.assert_(inertia_admissible(I),
+                     "inertia tensor (I_11, I_22, I_33, I_21, I_31, I_32) is not that of a mass distribution: "
+                     "it must be positive semi-definite with principal moments satisfying the triangle "
+                     "inequality I_a + I_b >= I_c")
+        newton_euler(self, fa, self.m, self.r_CM, I, self.world.gravity_acceleration(),
                      self.a_0, self.w_a, self.z_a)
 
 
@@ -379,3 +407,44 @@ class CustomBody(Component):
         fa = self.frame_a
         newton_euler(self, fa, self.m, self.r_CM, It, self.world.gravity_acceleration(),
                      fa.a_0, fa.w, fa.z)
+
+
+class Mounting1D(Component):
+    """Propagate a 1-D support torque to the 3-D system (MSL ``Parts.Mounting1D``).
+
+    The 1-D housing flange ``flange_b`` is fixed at the angle ``phi0``; the reaction of the torque
+    the 1-D drive train exerts on its housing acts on the body at ``frame_a`` as the cut torque
+    ``frame_a.t = -n * flange_b.tau`` (no force). Mount a motor's ``support`` (or an ``IdealGear``'s)
+    here to feel its reaction torque on the vehicle structure. As in MSL, the 1-D angles stay
+    relative to the housing (the rotation of frame_a is not added to them).
+
+    Ports
+    -----
+    flange_b : rotational Flange
+        Flange fixed in the housing.
+    frame_a : Frame
+        Frame in which the housing is fixed.
+    Parameters
+    ----------
+    phi0 : rad
+        Fixed offset angle of the housing.
+    n : structural, 3-vector
+        Axis of rotation = axis of the support torque, resolved in frame_a (normalized here).
+    """
+
+    flange_b = Port(RotFlange, "(right) flange fixed in housing")
+    frame_a = Port(Frame_a, "Frame in which housing is fixed")
+    phi0 = Parameter(0.0, unit="rad", description="Fixed offset angle of housing")
+    n = Parameter([1.0, 0.0, 0.0], structural=True, description="Axis of rotation = axis of support torque (frame_a)")
+
+    def __init__(self, **kw):
+        super().__init__(**kw)
+        n = np.asarray(self.n, dtype=float).ravel()
+        if n.shape != (3,) or not np.all(np.isfinite(n)) or np.linalg.norm(n) < 1e-12:
+            raise ModelDefinitionError(f"{self._path_or_class('n')} = {self.n!r} must be a non-zero 3-vector")
+        self.e = n / np.linalg.norm(n)
+
+    def equations(self):
+        self.eq(self.flange_b.phi, self.phi0)
+        self.eq(self.frame_a.f, ca.DM.zeros(3))
+        self.eq(self.frame_a.t, -ca.DM(self.e) * self.flange_b.tau)

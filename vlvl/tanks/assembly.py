@@ -37,7 +37,7 @@ class MassFlowDistribution(Component):
     nTanks = Parameter(1, structural=True, description="Number of tanks")  # noqa: N815
     massFlow = Parameter("input", structural=True, description="'input' or 'thrust'")  # noqa: N815
     propellant = Parameter(None, structural=True, description="Kind of each tank")
-    Isp = Parameter(300.0, unit="s", min=0.0, description="Specific impulse")
+    Isp = Parameter(300.0, unit="s", min=0.0, min_exclusive=True, description="Specific impulse")
     mixtureRatio = Parameter(3.5, unit="1", min=0.0, description="Oxidizer to fuel mass flow ratio")  # noqa: N815
     g0 = Parameter(G0, unit="m/s2", description="Standard gravity for Isp")
 
@@ -106,7 +106,7 @@ class TanksAssembly(TanksAssemblyContract):
     partial = False
     massFlow = Parameter("input", structural=True, description="'input' or 'thrust'")  # noqa: N815
     propellant = Parameter(None, structural=True, description="Kind of each tank (thrust mode)")
-    Isp = Parameter(300.0, unit="s", min=0.0, description="Specific impulse")
+    Isp = Parameter(300.0, unit="s", min=0.0, min_exclusive=True, description="Specific impulse")
     mixtureRatio = Parameter(3.5, unit="1", min=0.0, description="Oxidizer to fuel mass flow ratio")  # noqa: N815
 
     def __init__(self, tanks=None, **kw):

@@ -215,8 +215,8 @@ class Pendulum(Component):
     n = Parameter([0.0, 0.0, 1.0], structural=True, description="Tank axis in frame_a")
     theta_start = Parameter([0.0, 0.0], structural=True, description="Initial angles (rad)")
     w_start = Parameter([0.0, 0.0], structural=True, description="Initial angle rates (rad/s)")
-    tSuppress = Parameter(1.0, unit="s", min=0.0, description="Settling time of the suppression")  # noqa: N815
-    a_eps = Parameter(1e-3, unit="m/s2", min=0.0, description="Smoothing of the positive axial acceleration")
+    tSuppress = Parameter(1.0, unit="s", min=0.0, min_exclusive=True, description="Settling time of the suppression")  # noqa: N815
+    a_eps = Parameter(1e-3, unit="m/s2", min=0.0, min_exclusive=True, description="Smoothing of the positive axial acceleration")
     a_axial = Variable(0.0, unit="m/s2", description="Axial specific force at the hinge")
     omega = Variable(0.0, unit="rad/s", description="Pendulum natural frequency sqrt(a/l)")
     C_theta = Variable(0.0, unit="N.m.s/rad", description="Current rotational damping coefficient")

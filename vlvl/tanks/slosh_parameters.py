@@ -79,7 +79,7 @@ def cylinder_slosh(R: float, h: float, rho: float, g: float = 9.80665, nu: float
         Kinematic viscosity (for damping).
     """
     for name, val in (("R", R), ("h", h), ("rho", rho), ("g", g), ("nu", nu)):
-        if not (np.isfinite(val) and val > 0):
+        if not (isinstance(val, (int, float, np.floating, np.integer)) and np.isfinite(val) and val > 0):
             raise ParameterError(f"cylinder_slosh: {name} = {val} must be positive and finite")
     if not 0 <= n_modes <= 3:
         raise ParameterError(f"cylinder_slosh: n_modes = {n_modes} must be 0..3")
@@ -142,7 +142,15 @@ def cylinder_tank_table(R: float, fills, rho: float, g: float = 9.80665, nu: flo
 
     ``fills`` are fill heights in m (increasing, > 0). Per-mode arrays have shape (n_modes, n_fills).
     """
-    fills = np.asarray(fills, dtype=float)
+    for name, val in (("R", R), ("rho", rho), ("g", g)):
+        if not (isinstance(val, (int, float, np.floating, np.integer)) and np.isfinite(val) and val > 0):
+            raise ParameterError(f"cylinder_tank_table: {name} = {val!r} must be positive and finite")
+    try:
+        fills = np.asarray(fills, dtype=float)
+    except (TypeError, ValueError):
+        raise ParameterError(f"cylinder_tank_table: fills must be numbers, got {fills!r:.60}") from None
+    if not np.all(np.isfinite(fills)):
+        raise ParameterError(f"cylinder_tank_table: fills contain NaN or inf: {fills}")
     if fills.ndim != 1 or fills.size < 2 or np.any(np.diff(fills) <= 0) or fills[0] <= 0:
         raise ParameterError("cylinder_tank_table: fills must be at least two increasing positive heights")
     data = [cylinder_slosh(R, float(hf), rho, g, nu, n_modes) for hf in fills]

@@ -41,6 +41,19 @@ def _inertia6(I):
     return np.array([I[0, 0], I[1, 1], I[2, 2], I[1, 0], I[2, 0], I[2, 1]])
 
 
+def _table_array(table, key, where, ndim=None):
+    """``table[key]`` as a float array; text, ragged rows and NaN/inf are reported by key and row."""
+    try:
+        v = np.asarray(table[key], dtype=float)
+    except (TypeError, ValueError):
+        raise ParameterError(f"{where}: table '{key}' must contain numbers only, got {table[key]!r:.80}") from None
+    if not np.all(np.isfinite(v)):
+        bad = np.argwhere(~np.isfinite(v))[0]
+        raise ParameterError(f"{where}: table '{key}' has a non-finite value {v[tuple(bad)]} at index "
+                             f"{tuple(int(b) for b in bad) if len(bad) > 1 else int(bad[0])}")
+    return v
+
+
 def normalize_table(table: dict, n_modes: int, derive: bool, where: str = "Tank") -> dict:
     """Validated copy of a tank table (arrays over increasing ``m_liq``), with ``m0``/``h0`` derived
     or checked against paper Eqs. 1-2 and ``fill`` defaulted to ``2 h_liq`` (flat-bottomed cylinder)."""
@@ -49,9 +62,9 @@ def normalize_table(table: dict, n_modes: int, derive: bool, where: str = "Tank"
     for key in ("m_liq", "h_liq"):
         if key not in table:
             raise ParameterError(f"{where}: table needs '{key}'")
-    x = np.asarray(table["m_liq"], float).ravel()
+    x = _table_array(table, "m_liq", where).ravel()
     n = x.size
-    if n < 2 or np.any(~np.isfinite(x)) or np.any(np.diff(x) <= 0) or x[0] <= 0:
+    if n < 2 or np.any(np.diff(x) <= 0) or x[0] <= 0:
         raise ParameterError(f"{where}: table 'm_liq' must be at least two strictly increasing positive "
                              f"liquid masses, got {x}")
     out = {"m_liq": x}
@@ -61,9 +74,10 @@ def normalize_table(table: dict, n_modes: int, derive: bool, where: str = "Tank"
             if default is None:
                 raise ParameterError(f"{where}: table needs '{key}'")
             return np.asarray(default, float)
-        v = np.asarray(table[key], float).ravel()
-        if v.shape != (n,) or not np.all(np.isfinite(v)):
-            raise ParameterError(f"{where}: table '{key}' must be {n} finite values, got {table[key]!r}")
+        v = _table_array(table, key, where).ravel()
+        if v.shape != (n,):
+            raise ParameterError(f"{where}: table '{key}' must have {n} values (one per 'm_liq' row), "
+                                 f"got {v.size}")
         return v
 
     out["h_liq"] = row("h_liq")
@@ -71,9 +85,9 @@ def normalize_table(table: dict, n_modes: int, derive: bool, where: str = "Tank"
     K = 0
     for key in ("m", "h", "l", "zeta"):
         if key in table:
-            v = np.asarray(table[key], float)
+            v = _table_array(table, key, where)
             v = v.reshape(1, -1) if v.ndim == 1 else v
-            if v.ndim != 2 or v.shape[1] != n or not np.all(np.isfinite(v)):
+            if v.ndim != 2 or v.shape[1] != n:
                 raise ParameterError(f"{where}: table '{key}' must have shape (modes, {n}), got {np.shape(table[key])}")
             out[key] = v
             K = v.shape[0] if K == 0 else K
@@ -99,8 +113,8 @@ def normalize_table(table: dict, n_modes: int, derive: bool, where: str = "Tank"
     check_static_properties(x, out["h_liq"], out["m0"], out["h0"], out["m"], out["h"], out["l"], where=where)
     if "I0" not in table:
         raise ParameterError(f"{where}: table needs 'I0' (n x 3 x 3 or n x 6, about the rigid part's CoM)")
-    I0 = np.asarray(table["I0"], float)
-    if I0.shape[0] != n:
+    I0 = _table_array(table, "I0", where)
+    if I0.ndim < 2 or I0.shape[0] != n:
         raise ParameterError(f"{where}: table 'I0' must have {n} rows, got shape {I0.shape}")
     out["I0"] = np.stack([_inertia6(I0[k]) for k in range(n)])
     if not np.all(np.isfinite(out["I0"])):
@@ -304,8 +318,8 @@ class Tank(TankContract):
     n_axis = Parameter([0.0, 0.0, 1.0], structural=True, description="Tank axis resolved in frame_a")
     theta_start = Parameter(None, structural=True, description="Initial pendulum angles (nSloshModes x 2)")
     w_start = Parameter(None, structural=True, description="Initial pendulum rates (nSloshModes x 2)")
-    theta_max = Parameter(0.35, unit="rad", min=0.0, description="Validity limit of the pendulum angles")
-    tSuppress = Parameter(1.0, unit="s", min=0.0, description="Settling time of the sloshing suppression")  # noqa: N815
+    theta_max = Parameter(0.35, unit="rad", min=0.0, min_exclusive=True, description="Validity limit of the pendulum angles")
+    tSuppress = Parameter(1.0, unit="s", min=0.0, min_exclusive=True, description="Settling time of the sloshing suppression")  # noqa: N815
 
     def __init__(self, **kw):
         super().__init__(**kw)
@@ -357,6 +371,12 @@ class Tank(TankContract):
         ``fill_min`` (default ``0.05 R`` or a twentieth of the height, the empty level) to ``height``
         (the data vary like 1/h at shallow fills; 40 rows keep the interpolated frequency within 0.2 %
         of the analytic one for R = 1 m, height = 3 m)."""
+        for name, val in (("R", R), ("height", height), ("rho", rho)):
+            if not (isinstance(val, (int, float, np.floating, np.integer)) and np.isfinite(val) and val > 0):
+                unit = {"R": "m", "height": "m", "rho": "kg/m3"}[name]
+                raise ParameterError(f"Tank.cylinder: {name} = {val!r} {unit} must be a positive finite number "
+                                     f"(the {'radius' if name == 'R' else 'liquid density' if name == 'rho' else 'height'} "
+                                     f"of the tank)")
         fill_min = min(0.05 * R, height / 20.0) if fill_min is None else float(fill_min)
         fill0 = height if fill0 is None else float(fill0)
         if not fill_min <= fill0 <= height:

@@ -70,7 +70,7 @@ class Capacitor(OnePort):
     """
 
     partial = False
-    C = Parameter(1.0, unit="F", min=0.0, description="Capacitance")
+    C = Parameter(1.0, unit="F", min=0.0, min_exclusive=True, description="Capacitance")
     v = Variable(0.0, unit="V", description="Voltage drop of the two pins (= p.v - n.v)")
 
     def equations(self):
@@ -98,7 +98,7 @@ class Inductor(OnePort):
     """
 
     partial = False
-    L = Parameter(1.0, unit="H", min=0.0, description="Inductance")
+    L = Parameter(1.0, unit="H", min=0.0, min_exclusive=True, description="Inductance")
     i = Variable(0.0, unit="A", description="Current flowing from pin p to pin n")
 
     def equations(self):

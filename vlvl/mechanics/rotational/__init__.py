@@ -6,7 +6,8 @@ about the axis of rotation; ``phi_rel = flange_b.phi - flange_a.phi``.
 from .interfaces import Flange, PartialCompliant, PartialCompliantWithRelativeStates, PartialTwoFlanges
 from .components import Damper, Fixed, Inertia, Spring, SpringDamper
 from .backlash import ElastoBacklash
-from .sources import ConstantTorque, PartialSupport, PartialTorque, QuadraticSpeedDependentTorque, Torque
+from .sources import (ConstantTorque, PartialSupport, PartialTorque, Position, QuadraticSpeedDependentTorque,
+                      Torque)
 from .sensors import (AccSensor, AngleSensor, MultiSensor, RelAngleSensor, RelSpeedSensor, SpeedSensor,
                       TorqueSensor)
 from .gears import IdealGear
@@ -15,6 +16,6 @@ from .losses import SpeedDependentFrictionLoss
 
 __all__ = ["Flange", "PartialCompliant", "PartialCompliantWithRelativeStates", "PartialTwoFlanges",
            "Damper", "Fixed", "Inertia", "Spring", "SpringDamper", "ElastoBacklash",
-           "ConstantTorque", "PartialSupport", "PartialTorque", "QuadraticSpeedDependentTorque", "Torque",
+           "ConstantTorque", "PartialSupport", "PartialTorque", "Position", "QuadraticSpeedDependentTorque", "Torque",
            "AccSensor", "AngleSensor", "MultiSensor", "RelAngleSensor", "RelSpeedSensor", "SpeedSensor",
            "TorqueSensor", "IdealGear", "BearingFriction", "Brake", "Clutch", "SpeedDependentFrictionLoss"]

@@ -42,7 +42,7 @@ class Inertia(PartialTwoFlanges):
     """
 
     partial = False
-    J = Parameter(1.0, unit="kg.m2", min=0.0, description="Moment of inertia")
+    J = Parameter(1.0, unit="kg.m2", min=0.0, min_exclusive=True, description="Moment of inertia")
     phi = Variable(0.0, unit="rad", description="Absolute rotation angle of component")
     w = Variable(0.0, unit="rad/s", description="Absolute angular velocity of component (= der(phi))")
     a = Variable(0.0, unit="rad/s2", description="Absolute angular acceleration of component (= der(w))")

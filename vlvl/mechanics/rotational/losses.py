@@ -40,9 +40,9 @@ class SpeedDependentFrictionLoss(PartialSupport):
     partial = False
     flange = Port(Flange, "Shaft flange")
     PRef = Parameter(0.0, unit="W", min=0.0, description="Reference friction losses at wRef")
-    wRef = Parameter(1.0, unit="rad/s", min=1e-15, description="Reference angular velocity that the PRef refer to")
-    power_w = Parameter(2.0, unit="1", min=1e-15, description="Exponent of friction torque w.r.t. angular velocity")
-    linear = Parameter(0.001, unit="1", min=1e-15, description="Linear angular velocity range with respect to wRef")
+    wRef = Parameter(1.0, unit="rad/s", min=0.0, min_exclusive=True, description="Reference angular velocity that the PRef refer to")
+    power_w = Parameter(2.0, unit="1", min=0.0, min_exclusive=True, description="Exponent of friction torque w.r.t. angular velocity")
+    linear = Parameter(0.001, unit="1", min=0.0, min_exclusive=True, description="Linear angular velocity range with respect to wRef")
     phi = Variable(0.0, unit="rad", description="Shaft angle with respect to support")
     w = Variable(0.0, unit="rad/s", description="Shaft speed with respect to support")
     tau = Variable(0.0, unit="N.m", description="Friction torque acting on the shaft")

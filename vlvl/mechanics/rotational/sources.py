@@ -1,10 +1,12 @@
-"""Rotational torque sources (MSL Rotational.Sources): Torque, ConstantTorque, QuadraticSpeedDependentTorque.
+"""Rotational sources (MSL Rotational.Sources): Torque, ConstantTorque, QuadraticSpeedDependentTorque, Position.
 
 Sign convention (MSL): ``tau`` is the torque the source applies to the shaft at ``flange``
 (``flange.tau = -tau``); with ``use_support=True`` the reaction acts on ``support``
 (``support.tau = tau``), otherwise the housing is fixed.
 """
 from __future__ import annotations
+
+import math
 
 import casadi as ca
 
@@ -111,7 +113,7 @@ class QuadraticSpeedDependentTorque(PartialTorque):
 
     partial = False
     tau_nominal = Parameter(1.0, unit="N.m", description="Nominal torque (if negative, torque is acting as load)")
-    w_nominal = Parameter(1.0, unit="rad/s", min=1e-15, description="Nominal speed")
+    w_nominal = Parameter(1.0, unit="rad/s", min=0.0, min_exclusive=True, description="Nominal speed")
     TorqueDirection = Parameter(True, structural=True, description="Same direction of torque in both directions")
     w = Variable(0.0, unit="rad/s", description="Angular velocity of flange with respect to support")
     tau = Variable(0.0, unit="N.m", description="Accelerating torque acting at flange (= -flange.tau)")
@@ -124,3 +126,67 @@ class QuadraticSpeedDependentTorque(PartialTorque):
         else:
             self.eq(self.tau, self.tau_nominal * ca.if_else(self.w >= 0, q, -q))
         return self.tau
+
+
+class Position(PartialSupport):
+    """Forced movement of ``flange`` according to the reference angle ``phi_ref`` (MSL ``Sources.Position``).
+
+    ``phi = flange.phi - phi_support`` follows the input:
+
+    * ``exact=True``: ``phi = phi_ref`` exactly; ``phi_ref`` must be differentiable twice (index
+      reduction differentiates it), ``w`` and ``a`` are dummies set to 0 (as in MSL);
+    * ``exact=False`` (default): ``phi_ref`` is filtered by MSL's second-order filter
+      ``phi / phi_ref = 1 / (1 + (af/w_crit) s + (bf/w_crit^2) s^2)`` with ``w_crit = 2 pi f_crit``
+      and the Bessel coefficients ``af = 1.3617``, ``bf = 0.6180``: ``w = der(phi)``, ``a = der(w)``,
+      ``a = ((phi_ref - phi) w_crit - af w) w_crit / bf``; initially ``phi = phi_ref`` (``w`` starts
+      at its start value 0).
+
+    The torque needed to move the flange is supplied by the source; with ``use_support=True`` the
+    reaction acts on ``support`` (``support.tau = -flange.tau``).
+
+    Ports
+    -----
+    flange : Flange
+    phi_ref : RealInput, rad
+        Reference angle of flange with respect to support.
+    support : Flange, only with use_support=True
+    Parameters
+    ----------
+    exact : structural bool
+        Exact treatment (true) or filtering (false) of the input signal.
+    f_crit : Hz
+        Critical frequency of the filter (``exact=False``), > 0.
+    Variables
+    ---------
+    phi : rad
+        Rotation angle of flange with respect to support. w : rad/s its speed (dummy 0 if exact).
+    a : rad/s2
+        Its acceleration (dummy 0 if exact).
+    """
+
+    partial = False
+    AF = 1.3617      # s coefficient of the Bessel filter (MSL)
+    BF = 0.6180      # s*s coefficient of the Bessel filter (MSL)
+
+    flange = Port(Flange, "Flange of shaft")
+    exact = Parameter(False, structural=True, description="true/false exact treatment/filtering the input signal")
+    f_crit = Parameter(50.0, unit="Hz", min=0.0, min_exclusive=True,
+                       description="If exact=false, critical frequency of filter to filter input signal")
+    phi_ref = RealInput(unit="rad", description="Reference angle of flange with respect to support as input signal")
+    phi = Variable(0.0, unit="rad", description="Rotation angle of flange with respect to support")
+    w = Variable(0.0, unit="rad/s", description="If exact=false, angular velocity of flange with respect to support")
+    a = Variable(0.0, unit="rad/s2", description="If exact=false, angular acceleration of flange with respect to support")
+
+    def equations(self):
+        self.eq(self.phi, self.flange.phi - self.support_angle())
+        if self.exact:
+            self.eq(self.phi, self.phi_ref)
+            self.eq(self.w, 0.0)
+            self.eq(self.a, 0.0)
+        else:
+            w_crit = 2 * math.pi * self.f_crit
+            self.eq(self.w, self.der(self.phi))
+            self.eq(self.a, self.der(self.w))
+            self.eq(self.a, ((self.phi_ref - self.phi) * w_crit - self.AF * self.w) * (w_crit / self.BF))
+            self.initial_eq(self.phi, self.phi_ref)
+        self.support_torque(-self.flange.tau)

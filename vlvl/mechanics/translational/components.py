@@ -43,7 +43,7 @@ class Mass(PartialRigid):
     """
 
     partial = False
-    m = Parameter(1.0, unit="kg", min=0.0, description="Mass of the sliding mass")
+    m = Parameter(1.0, unit="kg", min=0.0, min_exclusive=True, description="Mass of the sliding mass")
     v = Variable(0.0, unit="m/s", description="Absolute velocity of component")
     a = Variable(0.0, unit="m/s2", description="Absolute acceleration of component")
 

@@ -165,7 +165,7 @@ class MassWithStopAndFriction(PartialRigid, _FrictionStates):
     """
 
     partial = False
-    m = Parameter(1.0, unit="kg", min=0.0, description="Mass")
+    m = Parameter(1.0, unit="kg", min=0.0, min_exclusive=True, description="Mass")
     F_prop = Parameter(1.0, unit="N.s/m", min=0.0, description="Velocity dependent friction")
     F_Coulomb = Parameter(5.0, unit="N", description="Constant friction: Coulomb force")
     F_Stribeck = Parameter(10.0, unit="N", description="Stribeck effect")

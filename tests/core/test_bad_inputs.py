@@ -432,6 +432,51 @@ def test_nan_at_the_start_names_equation_quantities_not_an_expression():
             self.eq(self.y * self.k, self.x / self.k)
 
     model = vl.compile(Div())
-    with pytest.raises(vl.InitializationError, match=r"equation in .*\(parameters at 0: k\)") as info:
+    with pytest.raises(vl.InitializationError, match=r"NaN/inf: \(root\): .*\(parameters at 0: k\)") as info:
         model.simulate(t_end=0.1)
     assert "@1" not in str(info.value)
+
+
+@pytest.mark.parametrize("path", [None, 3.5])
+def test_output_path_that_is_not_a_path(short_result, path):
+    for writer in ("to_csv", "to_mcap"):
+        with pytest.raises(vl.OutputPathError, match="path must be a str or path-like"):
+            getattr(short_result, writer)(path)
+
+
+def test_limits_in_the_wrong_order_are_reported():
+    from vlvl.blocks import Constant, Limiter
+
+    class Lim(vl.Component):
+        def __init__(self, **kw):
+            super().__init__()
+            self.c = Constant(k=0.5)
+            self.lim = Limiter(**kw)
+            self.connect(self.c.y, self.lim.u)
+
+    with pytest.raises(vl.ParameterError, match=r"^lim: uMax must be >= uMin \(.*lim.uMax = -1"):
+        vl.compile(Lim(uMax=-1.0, uMin=1.0))
+    model = vl.compile(Lim(uMax=1.0))                      # uMin = -uMax by default
+    with pytest.raises(vl.ParameterError, match="lim: uMax must be >= uMin"):
+        model.simulate(t_end=0.1, params={"lim.uMax": -2.0})
+    assert model.simulate(t_end=0.1, params={"lim.uMax": 0.2}).final("lim.y") == pytest.approx(0.2)
+
+
+def test_bad_table_values_in_blocks():
+    from vlvl.blocks import KinematicPTP, TimeTable
+    with pytest.raises(vl.ModelDefinitionError, match="TimeTable.table: value .* is not finite"):
+        TimeTable(table=[[0.0, 1.0], [1.0, float("nan")]])
+    with pytest.raises(vl.ModelDefinitionError, match="TimeTable.table: .* not a number"):
+        TimeTable(table=[[0.0, "a"], [1.0, 2.0]])
+    with pytest.raises(vl.ModelDefinitionError, match="KinematicPTP.qd_max"):
+        KinematicPTP(qd_max=["fast"])
+
+
+def test_long_equation_labels_name_quantities_not_expressions():
+    import casadi as ca
+    from vlvl.core.flat import FlatEq
+    x, y = ca.SX.sym("tank.x"), ca.SX.sym("u#c0")
+    e = ca.sin(x) * ca.cos(x) + ca.exp(ca.sin(x)) * y + ca.sqrt(x * x + 1) * ca.sin(x) + y * y
+    label = FlatEq(e, "tank").label()
+    assert label == "tank: equation in tank.x, u" and "@" not in label
+    assert FlatEq(x - y * 0 + 1.0, "").label().startswith("(root): 0 = ")

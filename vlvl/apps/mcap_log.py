@@ -55,7 +55,7 @@ import zlib
 
 import numpy as np
 
-from ..core.errors import OutputPathError, open_output
+from ..core.errors import OutputPathError, output_path, open_output
 
 ROOT_GROUP = "model"
 _DER = re.compile(r"^der\((.*)\)$")
@@ -438,7 +438,7 @@ def write_mcap(result, path, *, model=None, metadata=None, geometry=None, foxglo
     ns, offset = _time_ns(t)
     units = dict(getattr(result, "units", {}) or {})
     values = np.column_stack([result[n] for n in names]) if names else np.zeros((len(t), 0))
-    path = os.fspath(path)
+    path = os.fspath(output_path(path, "MCAP log"))
     parent = os.path.dirname(os.path.abspath(path))
     try:
         os.makedirs(parent, exist_ok=True)

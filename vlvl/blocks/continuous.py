@@ -107,6 +107,7 @@ class LimIntegrator(SISO):
 
     def equations(self):
         init = _init(self)
+        self.assert_(self.outMax >= self.outMin, "outMax must be >= outMin")
         ku = self.k * self.u
         hold = ca.logic_or(ca.logic_and(self.y < self.outMin, ku < 0),
                            ca.logic_and(self.y > self.outMax, ku > 0))
@@ -335,6 +336,7 @@ class Limiter(SISO):
         super().__init__(**kw)
 
     def equations(self):
+        self.assert_(self.uMax >= self.uMin, "uMax must be >= uMin")
         self.eq(self.y, ca.if_else(self.u > self.uMax, self.uMax,
                                    ca.if_else(self.u < self.uMin, self.uMin, self.u)))
 
@@ -356,6 +358,7 @@ class DeadZone(SISO):
         super().__init__(**kw)
 
     def equations(self):
+        self.assert_(self.uMax >= self.uMin, "uMax must be >= uMin")
         self.eq(self.y, ca.if_else(self.u > self.uMax, self.u - self.uMax,
                                    ca.if_else(self.u < self.uMin, self.u - self.uMin, 0.0)))
 

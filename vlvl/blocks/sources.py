@@ -11,6 +11,7 @@ import casadi as ca
 import numpy as np
 
 from ..core import Integer, Parameter
+from ..core.declarations import numeric_array
 from ..core.errors import ModelDefinitionError
 from .interfaces import BooleanSO, MO, SO, SignalSource, check_choice, sized_parameter
 
@@ -114,7 +115,7 @@ class TimeTable(SignalSource):
 
     def __init__(self, table=((0.0, 0.0), (1.0, 1.0)), **kw):
         super().__init__(**kw)
-        table = np.atleast_2d(np.asarray(table, float))
+        table = np.atleast_2d(numeric_array(table, f"{self._path_or_class('table')}", ModelDefinitionError))
         if table.ndim != 2 or table.shape[1] != 2 or table.shape[0] < 1:
             raise ModelDefinitionError(f"{self._path_or_class('table')}: expected rows [time, value]")
         if np.any(np.diff(table[:, 0]) < 0):
@@ -165,7 +166,8 @@ class KinematicPTP(MO):
     startTime = Parameter(0.0, unit="s", description="Time instant at which movement starts")
 
     def __init__(self, deltaq=(1.0,), qd_max=(1.0,), qdd_max=(1.0,), **kw):
-        dq, qd, qdd = (np.atleast_1d(np.asarray(v, float)) for v in (deltaq, qd_max, qdd_max))
+        dq, qd, qdd = (np.atleast_1d(numeric_array(v, f"KinematicPTP.{n}", ModelDefinitionError))
+                       for n, v in (("deltaq", deltaq), ("qd_max", qd_max), ("qdd_max", qdd_max)))
         nout = max(dq.size, qd.size, qdd.size)
         super().__init__(nout=nout, **kw)
         for name, v in (("deltaq", dq), ("qd_max", qd), ("qdd_max", qdd)):

@@ -65,11 +65,21 @@ class ZenoError(SimulationError):
     """Events accumulate (chattering): too many events in a vanishing time window."""
 
 
-def open_output(path, mode: str = "w", *, what: str = "output file", **kw):
-    """``open(path, mode)`` for writing; an unwritable path raises :class:`OutputPathError` naming it."""
+def output_path(path, what: str = "output file"):
+    """``path`` as a :class:`pathlib.Path`; anything that is not a path raises :class:`OutputPathError`."""
     import os
     from pathlib import Path
-    target = Path(os.fspath(path))
+    try:
+        return Path(os.fspath(path))
+    except TypeError:
+        raise OutputPathError(f"the {what} path must be a str or path-like, got {type(path).__name__} "
+                              f"{path!r:.40}") from None
+
+
+def open_output(path, mode: str = "w", *, what: str = "output file", **kw):
+    """``open(path, mode)`` for writing; an unwritable path raises :class:`OutputPathError` naming it."""
+    from pathlib import Path
+    target = output_path(path, what)
     if target.is_dir():
         raise OutputPathError(f"cannot write the {what} '{target}': it is a directory")
     parent = target.parent if str(target.parent) else Path(".")
@@ -85,7 +95,7 @@ def check_writable(path, *, what: str = "output file", folder: bool = False):
     """Raise :class:`OutputPathError` unless ``path`` (a file, or a folder if ``folder``) can be written."""
     import os
     from pathlib import Path
-    target = Path(os.fspath(path))
+    target = output_path(path, what)
     if folder:
         probe = target
         while not probe.exists() and probe != probe.parent:

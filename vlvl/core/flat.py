@@ -68,10 +68,24 @@ class FlatEq:
     origin: str = "equation"   # equation | connect | unconnected | initial
 
     def label(self) -> str:
+        """``component: description``; without a description the residual if it is short and plain,
+        else the quantities it involves (a long CasADi expression with ``@1=...`` tells a user nothing)."""
         where = self.component or "(root)"
-        what = self.description or str(self.res)
-        if len(what) > 90:
-            what = what[:87] + "..."
+        what = self.description
+        if not what:
+            text = str(self.res)
+            if len(text) <= 60 and "@" not in text and "#" not in text:
+                what = f"0 = {text}"
+            else:
+                names = []
+                for s in ca.symvar(self.res):
+                    n = s.name().split("#", 1)[0]          # input polynomial coefficients -> the input
+                    if n not in names and not n.startswith("inputs"):
+                        names.append(n)
+                what = "equation in " + (", ".join(names[:5]) + (" ..." if len(names) > 5 else "")
+                                         if names else "constants only")
+        if len(what) > 120:
+            what = what[:117] + "..."
         return f"{where}: {what}"
 
 

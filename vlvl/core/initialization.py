@@ -186,19 +186,10 @@ def _stalled(trial, message):
 
 
 def _eq_label(model, i):
-    """``component: description`` of equation ``i``; without a description, the quantities it involves
-    (and parameters at zero, the usual reason for a division by zero) rather than a raw expression."""
+    """The equation's label, plus the parameters in it that are 0 (the usual cause of a division by zero)."""
     import casadi as ca
     n = len(model.reduced.equations)
     eq = model.reduced.equations[i] if i < n else model.flat.initial_equations[i - n]
-    if eq.description:
-        return eq.label()
-    names = [s.name() for s in ca.symvar(eq.res)]
-    pnames = set(model.layout.p_names)
     values = dict(zip(model.layout.p_names, model.layout.p_values))
-    quantities = [nm for nm in names if nm not in pnames and "#" not in nm][:4]
-    zero = [nm for nm in names if nm in pnames and values.get(nm) == 0.0][:3]
-    text = f"{eq.component or '(root)'}: equation in {', '.join(quantities) or 'parameters only'}"
-    if zero:
-        text += " (parameters at 0: " + ", ".join(zero) + ")"
-    return text
+    zero = [s.name() for s in ca.symvar(eq.res) if values.get(s.name(), None) == 0.0][:3]
+    return eq.label() + (" (parameters at 0: " + ", ".join(zero) + ")" if zero else "")

@@ -1,5 +1,5 @@
 """Joints (MSL ``MultiBody.Joints``): Revolute, Prismatic, Universal, Spherical, FreeMotion, and the
-closed-loop elements UniversalSpherical, JointSSP, JointUSP, JointRRP, CutJoint.
+closed-loop elements UniversalSpherical, JointSSP, JointUSP, JointRRP, JointUSR, JointRRR, CutJoint.
 
 A joint computes the kinematics of frame_b (position, orientation, velocity and acceleration)
 explicitly from frame_a and its generalized coordinates, and transmits the cut force and torque
@@ -328,15 +328,22 @@ class UniversalSpherical(Component):
     the loop is then an index-1 DAE whose constraint holds exactly, with no index reduction and no
     stabilization. With ``constraint=False`` the enclosing assembly solves the loop analytically.
 
-    The rod transmits only the rod force ``f_rod`` (loads attached at frame_ia are not supported).
     frame_ia is the rod frame at the origin of frame_a: rotated about ``n1_a`` (fixed in frame_a)
-    and about the second universal axis ``n1_a x rod`` so that ``rRod_ia`` points along the rod.
+    and about the second universal axis ``e2 = n1_a x rod`` (normalized) so that ``rRod_ia`` points
+    along the rod. Bodies and loads may be attached at frame_ia: the massless rod is then in
+    equilibrium under the load ``(f_ia, t_ia)`` at frame_ia, the spherical force at frame_b and the
+    universal joint's reaction at frame_a, which transmits no torque about its two axes ``n1_a`` and
+    ``e2``. With ``e`` the rod direction, ``e3 = e x e2`` and ``L`` the rod length (all in world), the
+    force of the rod on what is attached at frame_b is ``f_rod e + f2 e2 + f3 e3`` with
+    ``f3 = -(e2 . t_ia) / L`` and ``f2 = (n1 . t_ia) / (L n1 . e3)`` (``f_lat = {f2, f3}``); the
+    remaining reactions follow from the force and torque balance of the rod. Singular when the rod
+    is parallel to ``n1_a``.
 
     Ports
     -----
     frame_a, frame_b : Frame
     frame_ia : Frame
-        Rod frame at the origin of frame_a (kinematics only).
+        Rod frame at the origin of frame_a (bodies and loads may be attached).
     Parameters
     ----------
     rRod_ia : m
@@ -352,6 +359,9 @@ class UniversalSpherical(Component):
     ---------
     f_rod : N
         Rod force, positive when the rod is pressed (it pushes frame_b away from frame_a).
+    f_lat : N (2)
+        Lateral force of the rod on what is attached at frame_b, along e2 and e3 (zero without
+        a frame_ia load).
     rRod_0 : m
         Position vector from frame_a to frame_b, resolved in world.
     """
@@ -369,6 +379,8 @@ class UniversalSpherical(Component):
                      description="Constraint force in direction of the rod (positive, if rod is pressed)")
     rRod_0 = Variable(unit="m", shape=(3,),  # noqa: N815
                       description="Position vector from frame_a to frame_b resolved in world frame")
+    f_lat = Variable(0.0, unit="N", shape=(2,),
+                     description="Force of the rod on frame_b along e2 and e3 (balances the frame_ia torque)")
 
     def __init__(self, **kw):
         if kw.get("rodLength") is None:
@@ -381,20 +393,34 @@ class UniversalSpherical(Component):
         self.eq(self.rRod_0, rod)
         if self.constraint:
             _constraint_levels(self, ca.dot(rod, rod) - self.rodLength ** 2, (fa, fb), "rod length constraint")
-        e0 = rod / self.rodLength
-        # the pressed rod pushes frame_b along +e0 and frame_a along -e0 (flows: force on the joint)
-        self.eq(fb.f, -(fb.R @ (self.f_rod * e0)))
-        self.eq(fb.t, ca.SX.zeros(3))
-        self.eq(fa.f, fa.R @ (self.f_rod * e0))
-        self.eq(fa.t, ca.SX.zeros(3))
+        L = self.rodLength
+        e0 = rod / L
         # rod frame: basis (rod, second universal axis, third) expressed in frame_ia and in world
         e_rod_ia = _unit(self.rRod_ia)
         e2_ia = _unit(ca.cross(self.n1_a, e_rod_ia))
         B_ia = ca.horzcat(e_rod_ia, e2_ia, ca.cross(e_rod_ia, e2_ia))
-        e_rod_0 = rod / self.rodLength
-        e2_0 = _unit(ca.cross(fa.R.T @ self.n1_a, e_rod_0))
-        B_0 = ca.horzcat(e_rod_0, e2_0, ca.cross(e_rod_0, e2_0))
-        set_kinematics(self, self.frame_ia, kinematics_of(fa.r_0, B_ia @ B_0.T, (fa, fb)))
+        n1_0 = fa.R.T @ _unit(self.n1_a)
+        e2_0 = _unit(ca.cross(n1_0, e0))
+        e3_0 = ca.cross(e0, e2_0)
+        B_0 = ca.horzcat(e0, e2_0, e3_0)
+        R_ia = B_ia @ B_0.T
+        set_kinematics(self, self.frame_ia, kinematics_of(fa.r_0, R_ia, (fa, fb)))
+        # loads at frame_ia (flows: force/torque on the rod, resolved in frame_ia) -> world
+        fia = self.frame_ia
+        f_ia = R_ia.T @ fia.f
+        t_ia = R_ia.T @ fia.t
+        # lateral spherical force that balances the torque of the frame_ia load about the two
+        # universal axes (no torque is transmitted about n1 and e2)
+        # (implicit in f_lat, so that no division by an unknown appears at zero initial guesses)
+        f2, f3 = self.f_lat[0], self.f_lat[1]
+        self.eq(L * f3, -ca.dot(e2_0, t_ia), "torque balance of the rod about e2")
+        self.eq(L * ca.dot(n1_0, e3_0) * f2, ca.dot(n1_0, t_ia), "torque balance of the rod about n1")
+        F_b = -(self.f_rod * e0 + f2 * e2_0 + f3 * e3_0)     # on the rod at frame_b (world)
+        # the pressed rod pushes frame_b along +e0 (flows: force on the joint)
+        self.eq(fb.f, fb.R @ F_b)
+        self.eq(fb.t, ca.SX.zeros(3))
+        self.eq(fa.f, fa.R @ (-(F_b + f_ia)))
+        self.eq(fa.t, fa.R @ (-(t_ia + L * ca.cross(e0, F_b))))
 
 
 def _closest_root(a, b, c, positive):
@@ -413,9 +439,20 @@ class JointUSP(Component):
     closed form (quadratic; ``positiveBranch`` selects the assembly mode), and its velocity and
     acceleration from exact derivatives of that expression.
 
+    Bodies and loads may be attached at every frame (frame_ia: rod 1; frame_im, frame_ib: rod 2 and
+    the moving side of the prismatic joint). The rod force is what makes the prismatic joint's axial
+    force balance hold: the prismatic joint transmits, along its axis, only the force of the
+    ``axis``/``bearing`` flanges (zero when they are not connected).
+
     Ports
     -----
     frame_a, frame_b, frame_ia, frame_im, frame_ib : Frame
+    axis, bearing : Translational.Flange
+        1-D flanges of the prismatic joint: ``axis.s = s`` (relative distance, the joint's
+        coordinate) and ``bearing.s = 0`` (the housing, fixed to frame_b). A force element between
+        ``bearing`` and ``axis`` acts along the prismatic axis between frame_b and frame_ib: a
+        positive drive force ``f`` (= ``axis.f``) pushes frame_ib along ``+n_b``. Unconnected, they
+        transmit nothing.
     Parameters
     ----------
     n1_a : 1
@@ -437,6 +474,8 @@ class JointUSP(Component):
     frame_ia = Port(Frame_a, "Coordinate system at origin of frame_a fixed at rod 1")
     frame_im = Port(Frame_b, "Coordinate system at origin of the spherical joint fixed at rod 2")
     frame_ib = Port(Frame_b, "Coordinate system at origin of frame_b fixed at rod 2")
+    axis = Port(tra.Flange, "1-dim. translational flange that drives the prismatic joint")
+    bearing = Port(tra.Flange, "1-dim. translational flange of the drive bearing of the prismatic joint")
     n1_a = Parameter([0.0, 0.0, 1.0], unit="1", description="Axis 1 of universal joint resolved in frame_a")
     n_b = Parameter([1.0, 0.0, 0.0], unit="1", description="Axis of prismatic joint fixed and resolved in frame_b")
     rRod1_ia = Parameter([1.0, 0.0, 0.0], unit="m",  # noqa: N815
@@ -449,7 +488,7 @@ class JointUSP(Component):
     def __init__(self, **kw):
         super().__init__(**kw)
         from ..blocks import Constant
-        self.prismatic = Prismatic(n=self.n_b, s_offset=self.s_offset, dependent=True)
+        self.prismatic = Prismatic(n=self.n_b, s_offset=self.s_offset, dependent=True, useAxisFlange=True)
         self.rod1 = UniversalSpherical(n1_a=self.n1_a, rRod_ia=self.rRod1_ia, constraint=False,
                                        rodLength=float(np.linalg.norm(np.asarray(self.parameter_value("rRod1_ia"), float))))
         self.rod2 = _FixedTranslation(r=self.rRod2_ib)
@@ -461,6 +500,8 @@ class JointUSP(Component):
         self.connect(self.rod2.frame_b, self.rod1.frame_b, self.frame_im)
         self.connect(self.frame_a, self.rod1.frame_a, self.relativePosition.frame_b)
         self.connect(self.rod1.frame_ia, self.frame_ia)
+        self.connect(self.prismatic.axis, self.axis)
+        self.connect(self.prismatic.support, self.bearing)
 
     def equations(self):
         fa, fb = self.frame_a, self.frame_b
@@ -481,9 +522,18 @@ class JointRRP(Component):
     """Planar revolute - revolute - prismatic aggregation with an analytic loop solution (MSL
     ``Joints.Assemblies.JointRRP``): internally a :class:`JointUSP`; no constraints, no states.
 
+    frame_a -- revolute (axis ``n_a``) -- rod 1 (``rRod1_ia``, frame_ia) -- revolute in the middle
+    (frame_im) -- rod 2 (``rRod2_ib``) -- frame_ib -- prismatic (axis ``n_b``, distance
+    ``s + s_offset``, driven through ``axis``/``bearing``) -- frame_b. frame_ib and frame_im are
+    parallel to frame_b. Bodies and loads may be attached at frame_ia, frame_im and frame_ib; a
+    force element between ``bearing`` and ``axis`` acts along the prismatic joint (e.g. a strut).
+    The joint coordinate is ``jointUSP.prismatic.s``.
+
     Ports
     -----
     frame_a, frame_b, frame_ia, frame_im, frame_ib : Frame
+    axis, bearing : Translational.Flange
+        ``axis.s = s`` and ``bearing.s = 0`` (see :class:`JointUSP`).
     Parameters
     ----------
     n_a : 1
@@ -501,6 +551,8 @@ class JointRRP(Component):
     frame_ia = Port(Frame_a, "Coordinate system at origin of frame_a fixed at connecting rod of revolute joints")
     frame_im = Port(Frame_b, "Coordinate system at origin of revolute joint in the middle")
     frame_ib = Port(Frame_b, "Coordinate system at origin of frame_b fixed at connecting rod of revolute and prismatic joint")
+    axis = Port(tra.Flange, "1-dim. translational flange that drives the prismatic joint")
+    bearing = Port(tra.Flange, "1-dim. translational flange of the drive bearing of the prismatic joint")
     n_a = Parameter([0.0, 0.0, 1.0], unit="1", description="Axes of the two revolute joints resolved in frame_a")
     n_b = Parameter([-1.0, 0.0, 0.0], unit="1", description="Axis of prismatic joint fixed and resolved in frame_b")
     rRod1_ia = Parameter([1.0, 0.0, 0.0], unit="m",  # noqa: N815
@@ -520,6 +572,151 @@ class JointRRP(Component):
         self.connect(self.jointUSP.frame_ia, self.frame_ia)
         self.connect(self.jointUSP.frame_im, self.frame_im)
         self.connect(self.jointUSP.frame_ib, self.frame_ib)
+        self.connect(self.jointUSP.axis, self.axis)
+        self.connect(self.jointUSP.bearing, self.bearing)
+
+    @property
+    def s(self):
+        """The prismatic coordinate (``jointUSP.prismatic.s``, m)."""
+        return self.jointUSP.prismatic.s
+
+
+class JointUSR(Component):
+    """Universal - spherical - revolute aggregation with an analytic loop solution (MSL
+    ``Joints.Assemblies.JointUSR``): no constraint equations, no states.
+
+    frame_a -- universal (axis ``n1_a``) -- rod 1 (``rRod1_ia``, frame_ia) -- spherical at frame_im
+    -- rod 2 (``rRod2_ib``) -- frame_ib -- revolute (axis ``n_b``, angle ``phi``) -- frame_b. Given
+    the motion of frame_a and frame_b, the revolute angle follows from ``|r_im - r_a| = |rRod1_ia|``:
+    with ``d = r_b - r_a``, the axis ``n`` and ``u = rRod2_ib`` in world at ``phi = 0``, the constraint
+    is ``A cos(phi) + B sin(phi) = C`` with ``A = d.(u - n (n.u))``, ``B = d.(n x u)``,
+    ``C = (L1^2 - |d|^2 - |u|^2)/2 - (d.n)(n.u)``, so ``phi = atan2(B, A) +- acos(C / sqrt(A^2 + B^2))``
+    (``positiveBranch`` selects the sign); its rates are exact derivatives of that expression. The
+    angle lies in ``(-pi, pi]`` around ``atan2(B, A)``: a motion that carries ``atan2(B, A)``
+    through ``+-pi`` wraps it (choose frame_b so that this does not happen in the range of motion).
+    Singular where ``|C| = sqrt(A^2 + B^2)`` (stretched or folded rods).
+
+    Ports
+    -----
+    frame_a, frame_b, frame_ia, frame_im, frame_ib : Frame
+    axis, bearing : Rotational.Flange
+        1-D flanges of the revolute joint: ``axis.phi = phi``, ``bearing.phi = 0`` (fixed to
+        frame_b); a positive drive torque (``axis.tau``) turns frame_ib about ``+n_b``.
+    Parameters
+    ----------
+    n1_a : 1
+        Axis 1 of the universal joint resolved in frame_a.
+    n_b : 1
+        Axis of the revolute joint fixed and resolved in frame_b.
+    rRod1_ia : m
+        Vector from frame_a to the spherical joint, resolved in frame_ia.
+    rRod2_ib : m
+        Vector from frame_ib to the spherical joint, resolved in frame_ib.
+    positiveBranch : bool (structural)
+        Sign of the ``acos`` term (assembly mode).
+    """
+
+    frame_a = Port(Frame_a)
+    frame_b = Port(Frame_b)
+    frame_ia = Port(Frame_a, "Coordinate system at origin of frame_a fixed at rod 1")
+    frame_im = Port(Frame_b, "Coordinate system at origin of the spherical joint fixed at rod 2")
+    frame_ib = Port(Frame_b, "Coordinate system at origin of frame_b fixed at rod 2")
+    axis = Port(rot.Flange, "1-dim. rotational flange that drives the revolute joint")
+    bearing = Port(rot.Flange, "1-dim. rotational flange of the drive bearing of the revolute joint")
+    n1_a = Parameter([0.0, 0.0, 1.0], unit="1", description="Axis 1 of universal joint resolved in frame_a")
+    n_b = Parameter([0.0, 0.0, 1.0], unit="1", description="Axis of revolute joint fixed and resolved in frame_b")
+    rRod1_ia = Parameter([1.0, 0.0, 0.0], unit="m",  # noqa: N815
+                         description="Vector from origin of frame_a to spherical joint, resolved in frame_ia")
+    rRod2_ib = Parameter([-1.0, 0.0, 0.0], unit="m",  # noqa: N815
+                         description="Vector from origin of frame_ib to spherical joint, resolved in frame_ib")
+    positiveBranch = Parameter(True, structural=True, description="Branch of the analytic solution")  # noqa: N815
+
+    def __init__(self, **kw):
+        super().__init__(**kw)
+        self.revolute = Revolute(n=self.n_b, dependent=True, useAxisFlange=True)
+        self.rod1 = UniversalSpherical(n1_a=self.n1_a, rRod_ia=self.rRod1_ia, constraint=False,
+                                       rodLength=float(np.linalg.norm(np.asarray(self.parameter_value("rRod1_ia"), float))))
+        self.rod2 = _FixedTranslation(r=self.rRod2_ib)
+        self.connect(self.frame_b, self.revolute.frame_a)
+        self.connect(self.revolute.frame_b, self.rod2.frame_a, self.frame_ib)
+        self.connect(self.rod2.frame_b, self.rod1.frame_b, self.frame_im)
+        self.connect(self.frame_a, self.rod1.frame_a)
+        self.connect(self.rod1.frame_ia, self.frame_ia)
+        self.connect(self.revolute.axis, self.axis)
+        self.connect(self.revolute.support, self.bearing)
+
+    def equations(self):
+        fa, fb = self.frame_a, self.frame_b
+        n = fb.R.T @ _unit(self.n_b)
+        u = fb.R.T @ self.rRod2_ib
+        d = fb.r_0 - fa.r_0
+        L1 = self.rod1.rodLength
+        nu = ca.dot(n, u)
+        A = ca.dot(d, u - n * nu)
+        B = ca.dot(d, ca.cross(n, u))
+        C = 0.5 * (L1 ** 2 - ca.dot(d, d) - ca.dot(u, u)) - ca.dot(d, n) * nu
+        beta = ca.acos(C / ca.sqrt(A * A + B * B))
+        phi = ca.atan2(B, A) + (beta if self.positiveBranch else -beta)
+        w = ddt(phi, (fa, fb))
+        rv = self.revolute
+        self.eq(rv.phi, phi, "analytic loop solution")
+        self.eq(rv.w, w)
+        self.eq(rv.a, ddt(w, (fa, fb)))
+
+
+class JointRRR(Component):
+    """Planar revolute - revolute - revolute aggregation with an analytic loop solution (MSL
+    ``Joints.Assemblies.JointRRR``): internally a :class:`JointUSR`; no constraints, no states.
+
+    frame_a -- revolute (axis ``n_a``) -- rod 1 (``rRod1_ia``, frame_ia) -- revolute in the middle
+    (frame_im) -- rod 2 (``rRod2_ib``) -- frame_ib -- revolute (axis ``n_b``, driven through
+    ``axis``/``bearing``) -- frame_b. All three axes must be parallel in the mechanism (``n_a``
+    resolved in frame_a, ``n_b`` resolved in frame_b) and orthogonal to the rods. Bodies and loads
+    may be attached at frame_ia, frame_im and frame_ib. The angle of the revolute joint at frame_b
+    is ``jointUSR.revolute.phi`` (see :class:`JointUSR` for its range).
+
+    Ports
+    -----
+    frame_a, frame_b, frame_ia, frame_im, frame_ib : Frame
+    axis, bearing : Rotational.Flange
+        ``axis.phi = phi``, ``bearing.phi = 0`` of the revolute joint at frame_b.
+    Parameters
+    ----------
+    n_a : 1
+        Axes of the revolute joints resolved in frame_a.
+    n_b : 1
+        Axis of the revolute joint at frame_b, resolved in frame_b.
+    rRod1_ia, rRod2_ib : m
+        Rod vectors (see :class:`JointUSR`).
+    positiveBranch : bool (structural)
+    """
+
+    frame_a = Port(Frame_a)
+    frame_b = Port(Frame_b)
+    frame_ia = Port(Frame_a, "Coordinate system at origin of frame_a fixed at connecting rod of left and middle revolute joint")
+    frame_im = Port(Frame_b, "Coordinate system at origin of revolute joint in the middle fixed at connecting rod of middle and right revolute joint")
+    frame_ib = Port(Frame_b, "Coordinate system at origin of frame_b fixed at connecting rod of middle and right revolute joint")
+    axis = Port(rot.Flange, "1-dim. rotational flange that drives the right revolute joint at frame_b")
+    bearing = Port(rot.Flange, "1-dim. rotational flange of the drive bearing of the right revolute joint at frame_b")
+    n_a = Parameter([0.0, 0.0, 1.0], unit="1", description="Axes of revolute joints resolved in frame_a")
+    n_b = Parameter([0.0, 0.0, 1.0], unit="1", description="Axis of revolute joint fixed and resolved in frame_b")
+    rRod1_ia = Parameter([1.0, 0.0, 0.0], unit="m",  # noqa: N815
+                         description="Vector from origin of frame_a to revolute joint in the middle, resolved in frame_ia")
+    rRod2_ib = Parameter([-1.0, 0.0, 0.0], unit="m",  # noqa: N815
+                         description="Vector from origin of frame_ib to revolute joint in the middle, resolved in frame_ib")
+    positiveBranch = Parameter(True, structural=True, description="Branch of the analytic solution")  # noqa: N815
+
+    def __init__(self, **kw):
+        super().__init__(**kw)
+        self.jointUSR = JointUSR(n1_a=self.n_a, n_b=self.n_b, rRod1_ia=self.parameter_value("rRod1_ia"),
+                                 rRod2_ib=self.parameter_value("rRod2_ib"), positiveBranch=self.positiveBranch)
+        self.connect(self.jointUSR.frame_a, self.frame_a)
+        self.connect(self.jointUSR.frame_b, self.frame_b)
+        self.connect(self.jointUSR.frame_ia, self.frame_ia)
+        self.connect(self.jointUSR.frame_im, self.frame_im)
+        self.connect(self.jointUSR.frame_ib, self.frame_ib)
+        self.connect(self.jointUSR.axis, self.axis)
+        self.connect(self.jointUSR.bearing, self.bearing)
 
 
 class JointSSP(Component):

@@ -109,7 +109,9 @@ def test_wrong_slot_variant_is_rejected_with_the_slot_name():
 
 def test_callisto_compiles_and_simulates_one_second():
     vehicle = Callisto()
-    assert vehicle.enableLegs and vehicle.enableTvc
+    assert vehicle.enableTvc and not vehicle.enableLegs     # legs are opt-in (docs/legs.md: compile cost)
+    assert type(vehicle.legsAssembly).__name__ == "NoLegs"
+    assert type(Callisto(enable_legs=True).legsAssembly).__name__ == "LegsAssembly"
     assert Callisto(enable_legs=False).enableLegs is False
     assert Callisto(enable_tvc=False).enableTvc is False
     model = vlvl.compile(vehicle)

@@ -36,9 +36,20 @@ Tanks (default ``tanksAssembly``, :func:`callisto_tanks`): ``tank[1]`` LOX, ``ta
 vehicle).
 
 Flags (structural, paper Fig. 11): ``enableLegs`` / ``enable_legs`` and ``enableTvc`` /
-``enable_tvc`` choose the legs and TVC variants. The legs and TVC libraries are later issues, so
-both flags currently select the ``NoLegs`` / ``NoTvc`` variants; they keep their meaning (a
-``legsAssembly=`` or ``tvc=`` argument fills the slot explicitly).
+``enable_tvc`` choose the legs and TVC variants (a ``legsAssembly=`` or ``tvc=`` argument fills the
+slot explicitly). ``enableLegs=True`` fills ``legsAssembly`` with :func:`callisto_legs`
+(:class:`~vlvl.legs.LegsAssembly`, four ``LegSimple`` at 90 deg, assumed geometry and masses of
+``docs/legs.md``); ``False`` gives ``NoLegs``. ``enableLegs`` defaults to ``False``: the four closed
+leg loops about triple the compile time of the vehicle (measured in ``docs/legs.md``), and the
+phases that do not deploy the legs (ascent, slosh studies, FMU export) do not need them; the
+deployment and touchdown scenarios ask for them (``Callisto(enable_legs=True)``). The TVC library is a later issue: ``enableTvc``
+selects ``NoTvc`` until it exists.
+
+Legs and dry mass: the assumed dry body (2600 kg) is the whole dry vehicle *with its legs stowed*.
+When a ``LegsAssembly`` fills the slot, its legs are separate bodies, so the ``dryBody`` keeps the
+rest: mass, centre of mass and inertia of the stowed legs (closed form,
+``LegsAssembly.stowed_mass_properties``) are subtracted from ``DRY_BODY``. The stowed vehicle has the
+same total mass properties with and without legs.
 """
 from __future__ import annotations
 
@@ -47,7 +58,8 @@ import math
 from ..core import Parameter
 from ..core.errors import ModelDefinitionError
 from .generic_vehicle import GenericVehicle
-from .interfaces import NoLegs, NoTvc
+from ..legs.interfaces import LegsContract, NoLegs
+from .interfaces import NoTvc
 
 #: Assumed tank layout (see the module docstring and docs/callisto.md): name -> parameters.
 CALLISTO_TANKS = {
@@ -64,6 +76,42 @@ CALLISTO_HEIGHT = 13.0          # m
 CALLISTO_DIAMETER = 1.1         # m
 CALLISTO_LIFTOFF_MASS = 4000.0  # kg, "around four tonnes"
 CALLISTO_MAX_THRUST = 40.0e3    # N
+
+
+def callisto_legs():
+    """The default legs variant of Callisto: :class:`~vlvl.legs.LegsAssembly` of four
+    :class:`~vlvl.legs.LegSimple` at azimuths 0, 90, 180, 270 deg (``leg[1]`` on ``+x_S``), the
+    assumed CALLISTO-class geometry (:class:`~vlvl.legs.LegGeometry` defaults, ``docs/legs.md``),
+    no command delays."""
+    from ..legs import LegsAssembly
+    return LegsAssembly()
+
+
+def dry_body_without_legs(dry: dict, legs) -> dict:
+    """``dry`` (DryBody parameters of the vehicle with stowed legs) minus the stowed ``legs``
+    (a LegsAssembly): same total mass, centre of mass and inertia."""
+    import numpy as np
+    mL, rL, IL = legs.stowed_mass_properties()
+    m0 = float(dry["m"])
+    r0 = np.asarray(dry["r_CM"], float)
+    I0 = np.array([[dry["I_11"], dry.get("I_21", 0.0), dry.get("I_31", 0.0)],
+                   [dry.get("I_21", 0.0), dry["I_22"], dry.get("I_32", 0.0)],
+                   [dry.get("I_31", 0.0), dry.get("I_32", 0.0), dry["I_33"]]], float)
+    m1 = m0 - mL
+    if m1 <= 0.0:
+        raise ModelDefinitionError(f"Callisto: the legs ({mL:.1f} kg) are heavier than the dry body ({m0:.1f} kg)")
+    r1 = (m0 * r0 - mL * rL) / m1
+
+    def steiner(m, d):
+        return m * (d @ d * np.eye(3) - np.outer(d, d))
+
+    I1 = I0 - IL - steiner(mL, rL - r0) - steiner(m1, r1 - r0)
+    if np.min(np.linalg.eigvalsh(I1)) <= 0.0:
+        raise ModelDefinitionError("Callisto: the dry body without the legs has no positive inertia")
+    out = dict(dry)
+    out.update(m=m1, r_CM=[float(v) for v in r1], I_11=float(I1[0, 0]), I_22=float(I1[1, 1]), I_33=float(I1[2, 2]),
+               I_21=float(I1[1, 0]), I_31=float(I1[2, 0]), I_32=float(I1[2, 1]))
+    return out
 
 
 def callisto_tanks():
@@ -98,10 +146,10 @@ class Callisto(GenericVehicle):
     R_GIMBAL = [0.0, 0.0, 1.2]
     R_RCS = [0.0, 0.0, 8.5]
 
-    enableLegs = Parameter(True, structural=True, description="Include the landing legs")  # noqa: N815
+    enableLegs = Parameter(False, structural=True, description="Include the landing legs")  # noqa: N815
     enableTvc = Parameter(True, structural=True, description="Include the TVC system")  # noqa: N815
 
-    def __init__(self, enable_legs=None, enable_tvc=None, **kw):
+    def __init__(self, enable_legs=None, enable_tvc=None, dryBody=None, **kw):  # noqa: N803
         for alias, name, value in (("enable_legs", "enableLegs", enable_legs),
                                    ("enable_tvc", "enableTvc", enable_tvc)):
             if value is not None:
@@ -109,8 +157,17 @@ class Callisto(GenericVehicle):
                     raise ModelDefinitionError(f"Callisto: {alias}={value!r} contradicts {name}={kw[name]!r}")
                 kw[name] = bool(value)
         kw.setdefault("tanksAssembly", callisto_tanks)
-        # enableLegs/enableTvc = False always select the none variants; True will select LegsAssembly /
-        # TvcSystemV1 once those libraries exist (later issues) and selects the none variants until then
-        kw.setdefault("legsAssembly", NoLegs)
+        enable_legs = bool(kw.get("enableLegs", type(self).enableLegs.default))
+        legs = kw.get("legsAssembly")
+        if legs is None:
+            legs = callisto_legs() if enable_legs else NoLegs()
+        elif isinstance(legs, type) or (callable(legs) and not isinstance(legs, LegsContract)):
+            legs = legs()
+        kw["legsAssembly"] = legs
+        if hasattr(legs, "stowed_mass_properties"):
+            dry = dict(self.DRY_BODY)
+            dry.update(dryBody or {})
+            dryBody = dry_body_without_legs(dry, legs)  # noqa: N806
+        # enableTvc = False always selects NoTvc; True will select TvcSystemV1 once it exists (later issue)
         kw.setdefault("tvc", NoTvc)
-        super().__init__(**kw)
+        super().__init__(dryBody=dryBody, **kw)

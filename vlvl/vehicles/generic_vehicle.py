@@ -124,8 +124,9 @@ class GenericVehicle(Component):
 
     Output bus
     ----------
-    ``bus.kinematics.*``, ``bus.mass.*`` (dry + liquid; the liquid is counted as a point mass at its
-    centre of mass because the tanks bus carries no liquid inertia), ``bus.tanks.*`` (the tanks
+    ``bus.kinematics.*``, ``bus.mass.*`` (dry + liquid + legs; the liquid is counted as a point mass
+    at its centre of mass because the tanks bus carries no liquid inertia; the legs with their
+    current mass properties from ``legsAssembly.bus.m_legs``, ``r_CM_legs``, ``I_legs``), ``bus.tanks.*`` (the tanks
     assembly's bus), ``bus.tvc.*``, ``bus.legs.*``, ``bus.contact.*``. Signals written by a subsystem
     into its own bus are recorded under the subsystem's name (``tanksAssembly.bus.theta1_norm[2,1]``);
     scalar ones also as ``bus.tanks.<name>`` (the core records no vehicle-bus alias for vector
@@ -176,7 +177,7 @@ class GenericVehicle(Component):
         self.rcsMount = FixedTranslation(r=self.r_rcs)
         self.rcs = FrameForce(withTorque=True)
         self.states = VehicleStateSensor(quaternionFromFrame=False)
-        self.massProperties = MassPropertiesAggregator(nParts=2)
+        self.massProperties = MassPropertiesAggregator(nParts=3)   # dry structure, liquid, legs
         self.liquidInertia = VectorConstant(k=[0.0] * 6)
 
         F_S = self.body.frame_a
@@ -218,6 +219,9 @@ class GenericVehicle(Component):
         self.connect(self.tanksAssembly.bus.m_liq_total, mp.m_2)
         self.connect(self.tanksAssembly.bus.r_CM_liq, mp.r_CM_2)
         self.connect(self.liquidInertia.y, mp.I_2)
+        self.connect(self.legsAssembly.bus.m_legs, mp.m_3)
+        self.connect(self.legsAssembly.bus.r_CM_legs, mp.r_CM_3)
+        self.connect(self.legsAssembly.bus.I_legs, mp.I_3)
 
     def connect_tank_flows(self):
         """Feed the tanks assembly's mass-flow port: ``thrust`` (``massFlow="thrust"``) gets the thrust

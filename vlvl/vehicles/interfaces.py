@@ -26,6 +26,7 @@ import casadi as ca
 
 from ..core import BooleanInput, Bus, Component, Port, RealInput
 from ..multibody.frames import Frame_a, Frame_b, propagate, set_kinematics, transmit_forces
+from ..legs.interfaces import LegsContract, NoLegs  # noqa: F401 - re-export (moved to vlvl.legs)
 
 
 class TvcContract(Component):
@@ -66,33 +67,8 @@ class NoTvc(TvcContract):
         transmit_forces(self, self.frame_mount, self.frame_engine, Z, I3)
 
 
-class LegsContract(Component):
-    """Contract of the landing legs assembly (paper §6).
-
-    Ports
-    -----
-    frame_struct : Frame
-        Structure frame F_S (legs hinge points are positioned by the variant's parameters).
-    deployCmd : BooleanInput
-        Deployment command (latched by the variant).
-    bus : Bus
-        Legs signals (joined to ``bus.legs``).
-    """
-
-    partial = True
-    frame_struct = Port(Frame_a, "Structure frame F_S")
-    deployCmd = BooleanInput(description="Legs deployment command")  # noqa: N815
-    bus = Port(Bus, "Legs signals")
-
-
-class NoLegs(LegsContract):
-    """The none variant: no legs, nothing transmitted to the structure; ``deployCmd`` is ignored."""
-
-    partial = False
-
-    def equations(self):
-        self.eq(self.frame_struct.f, ca.SX.zeros(3))
-        self.eq(self.frame_struct.t, ca.SX.zeros(3))
+# LegsContract and NoLegs live in vlvl.legs.interfaces (imported above); re-exported here so that
+# ``from vlvl.vehicles.interfaces import LegsContract, NoLegs`` keeps working.
 
 
 class ContactContract(Component):

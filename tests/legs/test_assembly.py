@@ -104,3 +104,25 @@ def test_momentum_is_conserved(run):
     assert np.max(np.abs(res["body.frame_a.r_0"][:, :2])) > 1e-4
     # all four identical legs latched: the body is at rest again
     assert np.max(np.abs(w[-1])) < 1e-5
+
+
+def test_feet_in_the_foxglove_scene(run, tmp_path):
+    from mcap.reader import make_reader
+
+    from vlvl.apps.mcap_log import vehicle_frames
+    _, model, res = run
+    frames = vehicle_frames(res.names(), res.params)
+    assert [lg["frame"] for lg in frames["legs"]] == [f"leg[{k}].foot" for k in range(1, N + 1)]
+    path = tmp_path / "legs.mcap"
+    res.to_mcap(path, model=model)
+    feet = {}
+    with open(path, "rb") as fh:
+        for _, ch, msg in make_reader(fh, validate_crcs=True).iter_messages(topics=["/tf"]):
+            import json
+            d = json.loads(msg.data)
+            for tf in d.get("transforms", [d]):
+                if tf["child_frame_id"].endswith(".foot"):
+                    feet.setdefault(tf["child_frame_id"], []).append(tf["translation"])
+    assert sorted(feet) == [f"leg[{k}].foot" for k in range(1, N + 1)]
+    last = feet["leg[1].foot"][-1]
+    assert [last["x"], last["y"], last["z"]] == pytest.approx(list(res["legsAssembly.leg[1].r_foot"][-1]), abs=1e-9)

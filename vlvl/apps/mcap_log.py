@@ -30,13 +30,15 @@ bare ``Callisto`` or ``"vehicle."`` in the ``callisto-slosh`` scenario), see
   normalized), ``body -> tank[k]`` (translation ``tanksAssembly.tank[k].r_tank``,
   identity rotation) and ``tank[k] -> tank[k].pendulum<i>`` (translation
   ``tanksAssembly.tank[k].pendulum<i>.r_m``: the pendulum mass position in the tank
-  frame; identity rotation);
+  frame; identity rotation) and, for a vehicle with legs, ``body -> leg[k].foot``
+  (translation ``legsAssembly.leg[k].r_foot``, the foot in F_S; identity rotation);
 * channel ``/scene``, schema ``foxglove.SceneUpdate``: the vehicle body (cylinder
   along ``z_S`` from the base, 13 m x 1.1 m unless ``<prefix>height`` /
   ``<prefix>diameter`` are recorded parameters or ``geometry=`` says otherwise), the
   tanks (cylinders from ``r_tank`` up, length = fill height of the full tank =
   ``fill / fillFraction``) and the pendulum masses (spheres, radius scaled by the
-  cube root of the mass, the largest 0.8 of the tank radius, rounded to 1 cm);
+  cube root of the mass, the largest 0.8 of the tank radius, rounded to 1 cm) and
+  the feet of the legs (spheres of 0.15 m radius on the ``leg[k].foot`` frames);
   sent with the first row and again only when the geometry (a rounded radius)
   changes;
 * a metadata record ``foxglove`` (topics, frames, schema source).
@@ -262,8 +264,14 @@ def vehicle_frames(names, params=None) -> dict | None:
             i += 1
         tanks.append({"index": k, "frame": f"tank[{k}]", "path": path, "r_tank": r_tank, "pendula": pendula})
     tanks.sort(key=lambda d: d["index"])
+    legs = []
+    k = 1
+    while all(f"{p}legsAssembly.leg[{k}].r_foot[{j}]" in have for j in (1, 2, 3)):
+        legs.append({"index": k, "frame": f"leg[{k}].foot",
+                     "r_foot": [f"{p}legsAssembly.leg[{k}].r_foot[{j}]" for j in (1, 2, 3)]})
+        k += 1
     return {"prefix": p, "r_0": [f"{p}body.r_0[{i}]" for i in (1, 2, 3)],
-            "Q": [f"{p}body.Q[{i}]" for i in (1, 2, 3, 4)], "tanks": tanks}
+            "Q": [f"{p}body.Q[{i}]" for i in (1, 2, 3, 4)], "tanks": tanks, "legs": legs}
 
 
 def _stamp(ns: int) -> dict:
@@ -344,6 +352,8 @@ class _Foxglove:
                 pend.append((pd["frame"], r_m, m))
                 pend_masses.append(m[np.isfinite(m)])
             self.tanks.append((tk, R, length, pend))
+        self.feet = [(lg["frame"], np.column_stack([result[n] for n in lg["r_foot"]]))
+                     for lg in frames.get("legs", [])]
         allm = np.concatenate(pend_masses) if pend_masses else np.zeros(0)
         self.m_max = float(allm.max()) if allm.size and allm.max() > 0 else 1.0
         self._last_geometry = None
@@ -353,6 +363,7 @@ class _Foxglove:
         for tk, _, _, pend in self.tanks:
             out.append(tk["frame"])
             out += [f for f, _, _ in pend]
+        out += [f for f, _ in self.feet]
         return out
 
     def transforms(self, k, ns) -> list[dict]:
@@ -371,6 +382,9 @@ class _Foxglove:
             for frame, r_m, _ in pend:
                 if np.all(np.isfinite(r_m[k])):
                     out.append(_transform(ns, tk["frame"], frame, r_m[k]))
+        for frame, r_foot in self.feet:
+            if np.all(np.isfinite(r_foot[k])):
+                out.append(_transform(ns, BODY_FRAME, frame, r_foot[k]))
         return out
 
     def _geometry(self, k):
@@ -404,6 +418,10 @@ class _Foxglove:
                           "color": {"r": 0.9, "g": 0.15, "b": 0.1, "a": 1.0}}
                 entities.append(_entity(ns, frame, frame, spheres=[sphere],
                                         meta={"mass_kg": float(m[k]) if math.isfinite(m[k]) else "nan"}))
+        for frame, _ in self.feet:
+            foot = {"pose": {"position": _vec3((0.0, 0.0, 0.0)), "orientation": dict(_IDENTITY_Q)},
+                    "size": _vec3((0.3, 0.3, 0.3)), "color": {"r": 0.2, "g": 0.2, "b": 0.22, "a": 1.0}}
+            entities.append(_entity(ns, frame, frame, spheres=[foot], meta={"kind": "leg foot"}))
         return {"deletions": [], "entities": entities}
 
 

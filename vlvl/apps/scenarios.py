@@ -106,7 +106,7 @@ BUILTIN_MODELS: dict[str, Callable[[], Any]] = {
     "oscillator": Oscillator,
 }
 
-PROVIDERS: tuple[str, ...] = ("vlvl.vehicles.scenarios",)
+PROVIDERS: tuple[str, ...] = ("vlvl.vehicles.scenarios", "vlvl.vehicles.scenarios_legs")
 
 
 def _load_provider(module_name: str):

@@ -42,8 +42,8 @@ slot explicitly). ``enableLegs=True`` fills ``legsAssembly`` with :func:`callist
 ``docs/legs.md``); ``False`` gives ``NoLegs``. ``enableLegs`` defaults to ``False``: the four closed
 leg loops about triple the compile time of the vehicle (measured in ``docs/legs.md``), and the
 phases that do not deploy the legs (ascent, slosh studies, FMU export) do not need them; the
-deployment and touchdown scenarios ask for them (``Callisto(enable_legs=True)``). The TVC library is a later issue: ``enableTvc``
-selects ``NoTvc`` until it exists.
+deployment and touchdown scenarios ask for them (``Callisto(enable_legs=True)``). The TVC library
+is a later issue: ``enableTvc`` selects ``NoTvc`` until it exists.
 
 Legs and dry mass: the assumed dry body (2600 kg) is the whole dry vehicle *with its legs stowed*.
 When a ``LegsAssembly`` fills the slot, its legs are separate bodies, so the ``dryBody`` keeps the

@@ -40,7 +40,7 @@ Flags (structural, paper Fig. 11): ``enableLegs`` / ``enable_legs`` and ``enable
 slot explicitly). ``enableLegs=True`` fills ``legsAssembly`` with :func:`callisto_legs`
 (:class:`~vlvl.legs.LegsAssembly`, four ``LegSimple`` at 90 deg, assumed geometry and masses of
 ``docs/legs.md``); ``False`` gives ``NoLegs``. ``enableLegs`` defaults to ``False``: the four closed
-leg loops about triple the compile time of the vehicle (measured in ``docs/legs.md``), and the
+leg loops multiply the compile time of the vehicle (measured in ``docs/legs.md``), and the
 phases that do not deploy the legs (ascent, slosh studies, FMU export) do not need them; the
 deployment and touchdown scenarios ask for them (``Callisto(enable_legs=True)``). The TVC library
 is a later issue: ``enableTvc`` selects ``NoTvc`` until it exists.

@@ -106,7 +106,8 @@ BUILTIN_MODELS: dict[str, Callable[[], Any]] = {
     "oscillator": Oscillator,
 }
 
-PROVIDERS: tuple[str, ...] = ("vlvl.vehicles.scenarios", "vlvl.vehicles.scenarios_legs")
+PROVIDERS: tuple[str, ...] = ("vlvl.vehicles.scenarios", "vlvl.vehicles.scenarios_tvc_bench",
+                              "vlvl.vehicles.scenarios_legs")
 
 
 def _load_provider(module_name: str):

@@ -141,8 +141,9 @@ class GenericVehicle(Component):
 
     Output bus
     ----------
-    ``bus.kinematics.*``, ``bus.mass.*`` (dry + liquid; the liquid is counted as a point mass at its
-    centre of mass because the tanks bus carries no liquid inertia), ``bus.tanks.*`` (the tanks
+    ``bus.kinematics.*``, ``bus.mass.*`` (dry + liquid + legs; the liquid is counted as a point mass
+    at its centre of mass because the tanks bus carries no liquid inertia; the legs with their
+    current mass properties from ``legsAssembly.bus.m_legs``, ``r_CM_legs``, ``I_legs``), ``bus.tanks.*`` (the tanks
     assembly's bus), ``bus.tvc.*``, ``bus.legs.*``, ``bus.contact.*``. Signals written by a subsystem
     into its own bus are recorded under the subsystem's name (``tanksAssembly.bus.theta1_norm[2,1]``);
     scalar ones also as ``bus.tanks.<name>`` (the core records no vehicle-bus alias for vector
@@ -193,7 +194,8 @@ class GenericVehicle(Component):
         self.rcsMount = FixedTranslation(r=self.r_rcs)
         self.rcs = FrameForce(withTorque=True)
         self.states = VehicleStateSensor(quaternionFromFrame=False)
-        self.massProperties = MassPropertiesAggregator(nParts=3 if self.tvc_carries_engine() else 2)
+        # dry structure, liquid, legs, and the engine when the TVC moves it
+        self.massProperties = MassPropertiesAggregator(nParts=4 if self.tvc_carries_engine() else 3)
         self.liquidInertia = VectorConstant(k=[0.0] * 6)
 
         F_S = self.body.frame_a
@@ -235,6 +237,9 @@ class GenericVehicle(Component):
         self.connect(self.tanksAssembly.bus.m_liq_total, mp.m_2)
         self.connect(self.tanksAssembly.bus.r_CM_liq, mp.r_CM_2)
         self.connect(self.liquidInertia.y, mp.I_2)
+        self.connect(self.legsAssembly.bus.m_legs, mp.m_3)
+        self.connect(self.legsAssembly.bus.r_CM_legs, mp.r_CM_3)
+        self.connect(self.legsAssembly.bus.I_legs, mp.I_3)
         if self.tvc_carries_engine():
             self.connect_tvc_engine_mass()
 
@@ -275,13 +280,13 @@ class GenericVehicle(Component):
         return out
 
     def connect_tvc_engine_mass(self):
-        """Count the moving engine of the TVC in the mass bus (part 3 of ``massProperties``)."""
+        """Count the moving engine of the TVC in the mass bus (part 4 of ``massProperties``)."""
         mp = self.massProperties
         self.engineCentreOfMass = _OffsetVector(r=self.r_gimbal)
-        self.connect(self.tvc.engineMass, mp.m_3)
+        self.connect(self.tvc.engineMass, mp.m_4)
         self.connect(self.tvc.engineCentreOfMass, self.engineCentreOfMass.u)
-        self.connect(self.engineCentreOfMass.y, mp.r_CM_3)
-        self.connect(self.tvc.engineInertia, mp.I_3)
+        self.connect(self.engineCentreOfMass.y, mp.r_CM_4)
+        self.connect(self.tvc.engineInertia, mp.I_4)
 
     def trim_presets(self) -> dict:
         """Named trim problems for :meth:`vlvl.Model.trim` (``model.trim("hover")``).

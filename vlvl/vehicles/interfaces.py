@@ -30,35 +30,11 @@ import casadi as ca
 from ..core import BooleanInput, Bus, Component, Port
 from ..multibody.frames import Frame_a, Frame_b
 from ..tvc.interfaces import NoTvc, TvcContract  # noqa: F401 - moved to vlvl.tvc, re-exported here
+from ..legs.interfaces import LegsContract, NoLegs  # noqa: F401 - moved to vlvl.legs, re-exported here
 
 
-class LegsContract(Component):
-    """Contract of the landing legs assembly (paper §6).
-
-    Ports
-    -----
-    frame_struct : Frame
-        Structure frame F_S (legs hinge points are positioned by the variant's parameters).
-    deployCmd : BooleanInput
-        Deployment command (latched by the variant).
-    bus : Bus
-        Legs signals (joined to ``bus.legs``).
-    """
-
-    partial = True
-    frame_struct = Port(Frame_a, "Structure frame F_S")
-    deployCmd = BooleanInput(description="Legs deployment command")  # noqa: N815
-    bus = Port(Bus, "Legs signals")
-
-
-class NoLegs(LegsContract):
-    """The none variant: no legs, nothing transmitted to the structure; ``deployCmd`` is ignored."""
-
-    partial = False
-
-    def equations(self):
-        self.eq(self.frame_struct.f, ca.SX.zeros(3))
-        self.eq(self.frame_struct.t, ca.SX.zeros(3))
+# LegsContract and NoLegs live in vlvl.legs.interfaces (imported above); re-exported here so that
+# ``from vlvl.vehicles.interfaces import LegsContract, NoLegs`` keeps working.
 
 
 class ContactContract(Component):

@@ -7,13 +7,13 @@ from .interfaces import Flange, PartialCompliant, PartialRigid, PartialTwoFlange
 from .components import Damper, Fixed, Mass, Spring, SpringDamper
 from .sources import Force, Position
 from .sensors import PositionSensor, SpeedSensor, ForceSensor
-from .friction import MassWithStopAndFriction, SupportFriction, friction_logic, interp_linear
+from .friction import Brake, MassWithStopAndFriction, SupportFriction, friction_logic, interp_linear
 from .transmissions import IdealGearR2T, IdealScrew
 from .relsensors import ConstantForce, RelPositionSensor, RelSpeedSensor
 from .compliant import ElastoGap, PartialCompliantWithRelativeStates, PreloadedBacklash, Rod
 
 __all__ = ["Flange", "PartialCompliant", "PartialRigid", "PartialTwoFlanges", "Damper", "Fixed",
            "Mass", "Spring", "SpringDamper", "Force", "Position", "PositionSensor", "SpeedSensor",
-           "ForceSensor", "ElastoGap", "PartialCompliantWithRelativeStates", "PreloadedBacklash", "Rod", "MassWithStopAndFriction", "SupportFriction", "friction_logic",
+           "ForceSensor", "ElastoGap", "PartialCompliantWithRelativeStates", "PreloadedBacklash", "Rod", "MassWithStopAndFriction", "Brake", "SupportFriction", "friction_logic",
            "interp_linear", "IdealGearR2T", "IdealScrew", "ConstantForce", "RelPositionSensor",
            "RelSpeedSensor"]

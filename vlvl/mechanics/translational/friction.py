@@ -22,8 +22,8 @@ from __future__ import annotations
 import casadi as ca
 import numpy as np
 
-from ...core import Boolean, Component, Integer, Parameter, Variable
-from .interfaces import PartialRigid
+from ...core import Boolean, Component, Integer, Parameter, Port, RealInput, Variable
+from .interfaces import Flange, PartialRigid
 
 BACKWARD, STUCK, FORWARD, FREE, UNKNOWN = -1, 0, 1, 2, 3
 
@@ -244,3 +244,82 @@ class SupportFriction(PartialRigid, _FrictionStates):
         sgn = sliding_direction(self)
         sliding = ca.if_else(sgn > 0, interp_linear(self.v, self.f_pos), -interp_linear(-self.v, self.f_pos))
         self.eq(self.f, ca.if_else(locked, self.sa, sliding))
+
+
+class Brake(_FrictionStates):
+    """Brake: friction between the rigidly joined flanges and the support, pressed by ``fn = fn_max*f_normalized``
+    (MSL ``Translational.Components.Brake``).
+
+    The flanges move together (``flange_a.s = flange_b.s = s + s_support``). Sliding friction
+    ``f = cgeo*fn*mu(|v|)*sign(v)`` (``mu_pos`` rows ``[v, mu]``, v >= 0, linear segments, mirrored
+    for backward sliding); stuck (``a = 0``, ``f`` the holding force) while ``|f| <= peak*cgeo*fn*mu(0)``;
+    free (``f = 0``) when ``fn <= 0``. The input is not clipped (``f_normalized = 2`` doubles ``fn``).
+    Stick/slip is the exact MSL state machine (:func:`friction_logic`).
+
+    Ports
+    -----
+    flange_a, flange_b : Flange
+        Rigidly joined flanges. ``f = flange_a.f + flange_b.f`` (the friction force acting on the
+        component, positive when it opposes a positive ``v``).
+    support : Flange, only with ``use_support=True``
+        Housing; reaction ``support.f = -f``. Without it the housing is fixed at ``s = 0``.
+    f_normalized : RealInput, 1
+        Normalized normal force (the brake is active if > 0).
+    Parameters
+    ----------
+    mu_pos : structural, 1 vs m/s
+        Positive sliding friction coefficient, rows ``[v, mu]``.
+    peak : 1
+        Static over sliding friction at ``v = 0`` (>= 1).
+    cgeo : 1
+        Geometry constant containing the friction distribution.
+    fn_max : N
+        Maximum normal force. v_small : m/s velocity reversal that restarts sliding directly.
+    use_support : bool (structural)
+        Enable the support flange.
+    Variables
+    ---------
+    s : m
+        Position of the flanges relative to the support. v : m/s its rate. a : m/s2 its acceleration.
+    f : N
+        Friction force. fn : N normal force. mode, startForward, startBackward, locked, free : discrete.
+    """
+
+    partial = False
+    flange_a = Port(Flange, "Left flange of translational component")
+    flange_b = Port(Flange, "Right flange of translational component")
+    mu_pos = Parameter(((0.0, 0.5),), structural=True, description="Positive sliding friction coefficient vs v")
+    peak = Parameter(1.0, unit="1", min=1.0, description="Peak for maximum value of mu at v == 0")
+    cgeo = Parameter(1.0, unit="1", min=0.0, description="Geometry constant containing friction distribution")
+    fn_max = Parameter(1.0, unit="N", min=0.0, description="Maximum normal force")
+    v_small = Parameter(1e-3, unit="m/s", description="Relative velocity near to zero")
+    use_support = Parameter(False, structural=True, description="Enable the support flange")
+    f_normalized = RealInput(unit="1", description="Normalized force signal 0..1 (brake is active if > 0)")
+    s = Variable(0.0, unit="m", description="Position of the flanges relative to the support")
+    v = Variable(0.0, unit="m/s", description="Velocity of the flanges relative to the support")
+    a = Variable(0.0, unit="m/s2", description="Acceleration of the flanges relative to the support")
+    f = Variable(0.0, unit="N", description="Friction force")
+    fn = Variable(0.0, unit="N", description="Normal force (= fn_max*f_normalized)")
+
+    def __init__(self, **kw):
+        super().__init__(**kw)
+        if self.use_support:
+            self.support = Port(Flange, "Support/housing of component")
+
+    def equations(self):
+        s_support = self.support.s if self.use_support else 0.0
+        self.eq(self.s, self.flange_a.s - s_support)
+        self.eq(self.flange_b.s, self.flange_a.s)
+        self.eq(self.v, self.der(self.s))
+        self.eq(self.a, self.der(self.v))
+        self.eq(self.flange_a.f + self.flange_b.f - self.f, 0.0)
+        if self.use_support:
+            self.eq(self.support.f, -self.f)
+        self.eq(self.fn, self.fn_max * self.f_normalized)
+        self.eq(self.free, self.fn <= 0)
+        f0 = interp_linear(0.0, self.mu_pos) * self.cgeo * self.fn
+        a_fric, locked = friction_logic(self, self.v, f0, self.peak * f0, self.v_small)
+        self.eq(self.a, a_fric)
+        sgn = sliding_direction(self)
+        mu = ca.if_else(sgn > 0, interp_linear(self.v, self.mu_pos), -interp_linear(-self.v, self.mu_pos))
+        self.eq(self.f, ca.if_else(locked, self.sa, ca.if_else(self.free, 0.0, self.cgeo * self.fn * mu)))

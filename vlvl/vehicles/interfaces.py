@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import casadi as ca
 
+from ..contact.interfaces import ContactContract, NoContact  # noqa: F401 - moved to vlvl.contact, re-exported
 from ..core import BooleanInput, Bus, Component, Port, RealInput
 from ..multibody.frames import Frame_a, Frame_b, propagate, set_kinematics, transmit_forces
 
@@ -93,36 +94,3 @@ class NoLegs(LegsContract):
     def equations(self):
         self.eq(self.frame_struct.f, ca.SX.zeros(3))
         self.eq(self.frame_struct.t, ca.SX.zeros(3))
-
-
-class ContactContract(Component):
-    """Contract of the ground contact (paper §7).
-
-    Ports
-    -----
-    frame_struct : Frame
-        Structure frame F_S (contact points are positioned by the variant).
-    frame_ground : Frame
-        The ground: in :class:`~vlvl.vehicles.GenericVehicle` it is the world frame (the origin of the
-        world is on the ground, ``z`` up). A variant may in addition reach a ``Ground``
-        environment with ``vl.Outer``.
-    bus : Bus
-        Contact signals (joined to ``bus.contact``).
-    """
-
-    partial = True
-    frame_struct = Port(Frame_a, "Structure frame F_S")
-    frame_ground = Port(Frame_b, "Ground frame (world)")
-    bus = Port(Bus, "Contact signals")
-
-
-class NoContact(ContactContract):
-    """The none variant: no ground contact (free flight), nothing transmitted."""
-
-    partial = False
-
-    def equations(self):
-        Z = ca.SX.zeros(3)
-        for f in (self.frame_struct, self.frame_ground):
-            self.eq(f.f, Z)
-            self.eq(f.t, Z)

@@ -4,5 +4,7 @@ variant ``NoContact``."""
 from .interfaces import ContactContract, NoContact
 from .ground import Ground
 from .ground_force import GroundBrake, GroundForce
+from .assembly import ContactPoints, skirt_and_side_points
 
-__all__ = ["ContactContract", "NoContact", "Ground", "GroundBrake", "GroundForce"]
+__all__ = ["ContactContract", "NoContact", "Ground", "GroundBrake", "GroundForce", "ContactPoints",
+           "skirt_and_side_points"]

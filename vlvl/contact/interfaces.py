@@ -17,7 +17,8 @@ Contract
     Contact signals (joined to ``bus.contact`` of the vehicle).
 
 Foot ports (instance level, their number depends on the variant's structural ``nFeet``; the vehicle
-connects them to the legs' foot frames ``frame_ground``): ``frame_foot[1..nFeet]``.
+connects them to the legs' foot frames ``frame_ground``): ``frame_foot1 .. frame_foot<nFeet>``,
+listed by the variant's ``foot_ports()``.
 """
 from __future__ import annotations
 

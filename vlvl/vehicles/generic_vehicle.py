@@ -13,6 +13,7 @@ import casadi as ca
 from ..blocks.sources import BooleanConstant
 from ..buses import MassPropertiesAggregator, VehicleBus, VehicleStateSensor
 from ..core import BooleanInput, Component, Parameter, Port, RealInput, RealOutput, Slot
+from ..core.errors import ModelDefinitionError
 from ..multibody import Body, FixedTranslation, VectorConstant, World
 from ..multibody.frames import Frame_b
 from ..tanks.interfaces import NoTanks, TanksAssemblyContract
@@ -121,6 +122,9 @@ class GenericVehicle(Component):
     dryBody : dict (constructor keyword)
         Parameter values of :class:`DryBody` (``m``, ``r_CM``, ``I_11`` ...); class default
         ``DRY_BODY``.
+    ground : Ground (constructor keyword)
+        The ground environment used by a contact variant (default: flat, through the world origin);
+        see :meth:`connect_contact`.
 
     Output bus
     ----------
@@ -159,7 +163,7 @@ class GenericVehicle(Component):
     suppressSloshingInput = Parameter(False, structural=True,  # noqa: N815
                                       description="Expose suppressSloshing as an input")
 
-    def __init__(self, dryBody=None, **kw):  # noqa: N803
+    def __init__(self, dryBody=None, ground=None, **kw):  # noqa: N803
         kw.setdefault("r_gimbal", list(self.R_GIMBAL))
         kw.setdefault("r_rcs", list(self.R_RCS))
         super().__init__(**kw)
@@ -184,6 +188,7 @@ class GenericVehicle(Component):
                      self.contact.frame_struct, self.states.frame_struct, self.gimbal.frame_a,
                      self.rcsMount.frame_a)
         self.connect(self.world.frame_b, self.contact.frame_ground)
+        self.connect_contact(ground)
         # engine and TVC
         self.connect(self.gimbal.frame_b, self.tvc.frame_mount)
         self.connect(self.tvc.frame_engine, self.engine.frame_b)
@@ -229,6 +234,33 @@ class GenericVehicle(Component):
         return {"hover": {"free": ["Thrust[3]", "tanksAssembly.*.phi_*"],
                           "targets": {"der(body.v_0[3])": 0.0},
                           "description": "at rest, thrust = weight, slosh pendula at rest"}}
+
+    def connect_contact(self, ground=None):
+        """Ground contact: a contact variant other than ``NoContact`` gets the ground environment
+        ``self.ground`` (the ``ground`` constructor keyword, a :class:`~vlvl.contact.Ground`; default a
+        flat ground through the world origin, ``z`` up) and its foot ports (``foot_ports()``) are
+        connected to the legs' foot frames (``legsAssembly.foot_frames()``, leg ``i`` to foot ``i``)."""
+        from ..contact import Ground
+        if isinstance(self.contact, NoContact):
+            if ground is not None:
+                raise ModelDefinitionError(f"{self._path_or_class('ground')}: a ground was given but the contact "
+                                           f"slot holds NoContact; fill contact= with a contact variant")
+            return
+        if ground is not None and not isinstance(ground, Ground):
+            raise ModelDefinitionError(f"{self._path_or_class('ground')}: needs a vlvl.contact.Ground, "
+                                       f"got {type(ground).__name__}")
+        self.ground = ground if ground is not None else Ground()
+        feet = self.contact.foot_ports() if hasattr(self.contact, "foot_ports") else []
+        if not feet:
+            return
+        legs = self.legsAssembly.foot_frames() if hasattr(self.legsAssembly, "foot_frames") else []
+        if len(legs) != len(feet):
+            raise ModelDefinitionError(
+                f"{self._path_or_class('contact')}: {type(self.contact).__name__} has {len(feet)} foot ports but "
+                f"the legs slot ({type(self.legsAssembly).__name__}) has {len(legs)} feet; match nFeet to the "
+                f"legs (nFeet=0 without legs)")
+        for leg_foot, port in zip(legs, feet):
+            self.connect(leg_foot, port)
 
     def connect_tank_flows(self):
         """Feed the tanks assembly's mass-flow port: ``thrust`` (``massFlow="thrust"``) gets the thrust

@@ -1,0 +1,214 @@
+"""Regenerate docs/contact.md from a run: the contact models, their parameters, signs and frames, and the
+measured figures (MSL Brake reference, closed forms of the penalty and friction laws, Callisto on its
+skirt ring, penalty stiffness vs wall time).
+
+Usage: python scripts/contact_report.py   (a few minutes)
+"""
+from __future__ import annotations
+
+import math
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+sys.path.insert(0, str(ROOT / "examples" / "msl"))
+
+import vlvl as vl  # noqa: E402
+from vlvl.contact import ContactPoints, Ground, GroundForce, skirt_and_side_points  # noqa: E402
+from vlvl.contact.closed_forms import limited_law_impact, linear_law_impact, slope_acceleration  # noqa: E402
+from vlvl.multibody import Body, World  # noqa: E402
+from vlvl.tanks import NoTanks  # noqa: E402
+from vlvl.vehicles import Callisto  # noqa: E402
+from vlvl.vehicles.callisto import CALLISTO_DRY_BODY  # noqa: E402
+
+DOC = ROOT / "docs" / "contact.md"
+G = 9.80665
+
+
+class Point(vl.Component):
+    def __init__(self, m, r_0, v_0, ground, contact, g=G, **kw):
+        super().__init__(**kw)
+        self.world = World(g=g, n=[0.0, 0.0, -1.0])
+        self.ground = ground
+        self.body = Body(free=True, m=m, r_CM=[0.0, 0.0, 0.0], I_11=1.0, I_22=1.0, I_33=1.0,
+                         r_0_start=list(r_0), v_0_start=list(v_0))
+        self.groundForce = GroundForce(**contact)
+        self.connect(self.body.frame_a, self.groundForce.frame_a)
+
+
+def _interval(res):
+    c = res["groundForce.contact"] > 0.5
+    k_on = int(np.argmax(c))
+    k_off = k_on + int(np.argmax(~c[k_on:]))
+    return res.t[k_on], res.t[k_off]
+
+
+def brake_reference():
+    import _runner
+    comps, res, tim = _runner.run(ROOT / "examples" / "msl" / "Modelica.Mechanics.Translational.Examples.Brake.py")
+    return [(c.name, c.max_deviation, c.passed) for c in comps], res.stats
+
+
+def drops():
+    m, c, d = 10.0, 1.0e5, 200.0
+    rows = []
+    res = vl.compile(Point(m, (0, 0, 0.01), (0, 0, -1.0), Ground(), dict(c=c, d=d, dampingLaw="linear",
+                                                                        tangential="rigid"), g=0.0)).simulate(
+        t_end=0.05, dt_out=1e-3)
+    t_in, t_out = _interval(res)
+    tc, e = linear_law_impact(m, c, d)
+    rows.append(("linear law, no gravity", tc, t_out - t_in, e, res.at("body.v_0[3]", t_out) / 1.0))
+    res = vl.compile(Point(m, (0, 0, 0.01), (0, 0, -1.0), Ground(), dict(c=c, d=d, tangential="rigid"))).simulate(
+        t_end=0.05, dt_out=1e-3)
+    t_in, t_out = _interval(res)
+    v_td = math.sqrt(1.0 + 2 * G * 0.01)
+    tc, v_out, _ = limited_law_impact(m, c, d, G, v_td)
+    rows.append(("limited law (ElastoGap), gravity", tc, t_out - t_in, v_out / v_td,
+                 res.at("body.v_0[3]", t_out) / v_td))
+    return rows, float(res["groundForce.f_n"].min()), float(res["groundForce.f_n"].max())
+
+
+def slopes():
+    alpha, M, C = math.radians(20.0), 10.0, 1.0e6
+    n0 = np.array([math.sin(alpha), 0.0, math.cos(alpha)])
+    x0 = np.array([math.cos(alpha), 0.0, -math.sin(alpha)])
+    rows = []
+    for mu in (0.5, 0.3):
+        r0 = -n0 * M * G * math.cos(alpha) / C
+        model = vl.compile(Point(M, tuple(r0), (0, 0, 0), Ground(angles=[0.0, alpha, 0.0]),
+                                 dict(c=C, d=2e3, mu_pos=((0.0, mu),), tangential="rigid")))
+        res = model.simulate(t_end=1.0, dt_out=0.01)
+        r = np.column_stack([res[f"body.r_0[{k}]"] for k in (1, 2, 3)])
+        s = (r - r[0]) @ x0
+        rows.append((mu, math.tan(alpha), 2 * slope_acceleration(alpha, mu) * 1.0, 2 * s[-1]))
+    return rows
+
+
+def skirt():
+    pts = skirt_and_side_points(0.55, n_ring=8)
+    veh = Callisto(tanksAssembly=NoTanks(), contact=ContactPoints(nFeet=0, r_points=pts),
+                   r_0_start=[0.0, 0.0, 0.01], v_0_start=[0.0, 0.0, -0.5])
+    t0 = time.perf_counter()
+    model = vl.compile(veh)
+    tc = time.perf_counter() - t0
+    inputs = {"Thrust": [0.0, 0.0, 0.0], "beta1": 0.0, "beta2": 0.0, "deployCmd": 0,
+              "F_rcs": [0.0, 0.0, 0.0], "T_rcs": [0.0, 0.0, 0.0]}
+    t0 = time.perf_counter()
+    res = model.simulate(t_end=1.0, dt_out=0.05, rtol=1e-7, atol=1e-9, inputs=inputs)
+    ts = time.perf_counter() - t0
+    W = CALLISTO_DRY_BODY["m"] * G
+    pen = np.array([res[f"contact.point[{k}].penetration"][-1] for k in range(1, 9)])
+    return dict(W=W, F=float(res["contact.normalForceTotal"][-1]), pen=pen, pen_ref=W / (8 * 2.0e6),
+                compile=tc, sim=ts, stats=res.stats)
+
+
+def main():
+    brake, brake_stats = brake_reference()
+    drop_rows, fmin, fmax = drops()
+    slope_rows = slopes()
+    sk = skirt()
+    sys.path.insert(0, str(ROOT / "benchmarks"))
+    import bench_touchdown
+    sweep = bench_touchdown.stiffness_sweep()
+    L = []
+    L.append(TEXT)
+    L.append("\n## Measured (generated by `scripts/contact_report.py`)\n")
+    L.append("### MSL `Translational.Examples.Brake` (2e-3 tube)\n")
+    L.append("| signal | max deviation (of scale) | in tube |\n|---|---|---|")
+    for n, dev, ok in brake:
+        L.append(f"| `{n}` | {dev:.2e} | {'yes' if ok else 'NO'} |")
+    L.append(f"\n{brake_stats['steps']} steps, {brake_stats['events']} events.\n")
+    L.append("### Mass dropped on the penalty law (m = 10 kg, c = 1e5 N/m, d = 200 N.s/m, zeta = 0.1, v = 1 m/s)\n")
+    L.append("| law | closed-form duration [s] | simulated [s] | closed-form restitution | simulated |\n|---|---|---|---|---|")
+    for name, tc, ts, e, es in drop_rows:
+        L.append(f"| {name} | {tc:.9f} | {ts:.9f} | {e:.9f} | {es:.9f} |")
+    L.append(f"\nLimited law: normal force between {fmin:.2e} N (zero up to the event location) and {fmax:.1f} N; "
+             f"the linear law's restitution is exp(-zeta pi / sqrt(1 - zeta^2)).\n")
+    L.append("### Block on a 20 deg slope (m = 10 kg, rigid tangential form), distance after 1 s x 2\n")
+    L.append("| mu | tan(alpha) | closed form a [m/s2] | simulated 2 s(1 s) [m] |\n|---|---|---|---|")
+    for mu, ta, a, s2 in slope_rows:
+        L.append(f"| {mu} | {ta:.4f} | {a:.9f} | {s2:.9f} |")
+    L.append("\n### Callisto (dry, 2600 kg) at rest on its skirt ring (8 points, c = 2e6 N/m)\n")
+    L.append(f"Sum of normal forces {sk['F']:.3f} N for a weight of {sk['W']:.3f} N (ratio - 1 = "
+             f"{sk['F'] / sk['W'] - 1:.1e}); penetration {sk['pen'].mean():.6e} m against W/(8c) = "
+             f"{sk['pen_ref']:.6e} m (largest relative difference {np.max(np.abs(sk['pen'] / sk['pen_ref'] - 1)):.1e}). "
+             f"Compile {sk['compile']:.1f} s, 1 s simulated in {sk['sim']:.1f} s ({sk['stats']['steps']} steps, "
+             f"{sk['stats']['events']} events).\n")
+    L.append("### Penalty stiffness vs wall time (10 kg at 1 m/s, zeta = 0.3, 0.5 s, rtol 1e-6)\n")
+    L.append("| c [N/m] | w_n [rad/s] | max penetration [m] | steps | events | wall [s] | RTF |\n|---|---|---|---|---|---|---|")
+    for r in sweep:
+        L.append(f"| {r['c']:.0e} | {r['omega']:.1f} | {r['pen_max']:.3e} | {r['steps']} | {r['events']} | "
+                 f"{r['wall_s']:.3f} | {r['rtf']:.2f} |")
+    L.append("\nWall times are of a shared 2-core machine; they are indicative only (no test depends on them).\n")
+    DOC.write_text("\n".join(L) + "\n")
+    print(f"wrote {DOC}")
+
+
+TEXT = """# Ground contact (vlvl.contact)
+
+Paper §7 (Figs 25-26): the ground is an environment, each contact point is connected to it by a free
+(6-DOF) connection whose vertical axis carries a penalty spring-damper (ElastoGap) and whose two
+horizontal axes carry stick/slip brakes pressed while in contact.
+
+## Components
+
+| component | what it is |
+|---|---|
+| `Ground` | environment (`vl.Environment`, reached with `vl.Outer(Ground)`): origin `r_0` and fixed orientation `angles`/`sequence` relative to the world, prescribed deck motion (`moving=True`: heave along the off-ground axis, roll about the first and pitch about the second on-ground axis, sines), `offGroundAxis` (1..3, default 3); `frame_b` is the ground frame `F_G` with its exact velocity and acceleration |
+| `GroundForce` | one contact point (`frame_a`): normal ElastoGap law, two `GroundBrake`s (`brake_n1`, `brake_n2`), Boolean `contact`, outputs `f_n`, `f_t[2]`, `penetration` |
+| `GroundBrake` | the MSL `Translational.Components.Brake` law (exact stick/slip state machine of `friction_logic`) on one on-ground axis |
+| `ContactPoints` | the vehicle's contact variant (`ContactContract`): `nFeet` foot ports `frame_foot1..` (connected by `GenericVehicle` to the legs' `frame_ground`) and body points `r_points` (`skirt_and_side_points`: a ring on the aft skirt and lines along the side); bus signals `footContact`, `footForce`, `footPenetration`, `footFriction`, `bodyContact`, `bodyForce`, `bodyPenetration`, `normalForceTotal` |
+| `Brake` (`vlvl.mechanics.translational`) | MSL `Translational.Components.Brake`: `fn = fn_max f_normalized` (not clipped), sliding `cgeo fn mu(|v|)`, stuck within `peak cgeo fn mu(0)`, free for `fn <= 0`, optional `support` |
+
+`ContactContract`/`NoContact` live in `vlvl/contact/interfaces.py` (still importable from
+`vlvl.vehicles.interfaces`). `GenericVehicle(contact=..., ground=Ground(...))` places the ground
+environment in the vehicle (default: flat through the world origin) when the slot holds a contact variant.
+
+## Frames and signs
+
+* `F_G`: `R_G = R_m(t) R_0` (world to ground, MSL `v_G = R_G v_W`), origin `r_0 + h(t) n_0`. The
+  off-ground axis is the outward surface normal, the other two (cyclic order) are the on-ground axes.
+* Contact point in `F_G`: `p = R_G (r_c - r_G)`; `v_rel`, `a_rel` are its exact time derivatives in
+  `F_G` (the ground's motion included). Penetration `delta = -p_off`; contact while `delta > 0`.
+* Forces on the contact point, resolved in `F_G`: `+f_n` along the off-ground axis (pushes out of the
+  ground, `f_n >= 0`), `f_t[i]` along on-ground axis `i`; the cut force is `frame_a.f = -R_a R_G' f_G`,
+  no torque (point contact). The ground has a prescribed motion and absorbs the reactions.
+* Brake sign (MSL): the friction force `f` is positive when it opposes a positive sliding velocity.
+
+## Laws
+
+* Normal, `dampingLaw="limited"` (default, MSL ElastoGap): `f_c = c delta^n`,
+  `f_d = clip(d der(delta), -f_c, f_c)`, `f_n = f_c + f_d` in contact: never pulls, continuous at
+  touchdown, at most `2 f_c`. `dampingLaw="linear"`: `f_n = c delta + d der(delta)` (textbook
+  Kelvin-Voigt; pulls just before lift-off; for validation).
+* Tangential: each brake is pressed by the actual normal force, `f_normalized = f_n / fn_max` while in
+  contact, 0 otherwise (the paper switches it between 1 and 0 with a fixed `fn_max`; pressing with the
+  normal force gives Coulomb's `mu f_n`). The two axes are independent, as in the paper (square friction limit).
+* `tangential="rigid"`: the brakes act on the point itself (stuck: `a_rel = 0` along the axis, an
+  index-1 acceleration constraint with the friction force as multiplier); exact, one contact point per
+  body. Several stuck points on one rigid body over-constrain it.
+* `tangential="compliant"` (default, used by `ContactPoints`): a patch per point (mass `m_patch`,
+  inertia only, no weight; states `q`, `u` in `F_G`) tied to the point by `c_t`, `d_t` (critical for the
+  patch by default); the brakes act on the patch. Any number of points can stick at once. Sliding
+  acceleration of a block of mass `m`: `m g (sin a - mu cos a) / (m + m_patch)`.
+
+## Parameters: public vs assumed
+
+Nothing of CALLISTO's landing gear contact is public. All values are **assumed** engineering values:
+
+| parameter | value | reasoning |
+|---|---|---|
+| foot stiffness `c_foot` | 2e6 N/m | crushable foot pad on concrete; about 1.2 cm static deflection per foot under a 4000 kg vehicle on four feet |
+| foot damping `d_foot` | 4e4 N.s/m | damping ratio about 0.9 for a quarter of the vehicle on one foot |
+| body stiffness/damping | 2e6 N/m, 4e4 N.s/m | structure on the ground, same order as the feet |
+| `mu_foot`, `mu_body` | 0.5, 0.4 | steel/aluminium pad on concrete; structure sliding on concrete |
+| `m_patch`, `c_t` | 1 kg, 2e6 N/m | numerical regularization of stick (small against the vehicle; stiff against the feet) |
+| body points | ring of 8 at r = 0.55 m on the skirt (z = 0); 4 lines at 45, 135, 225, 315 deg at z = 4, 8, 12.5 m | CALLISTO's public diameter 1.1 m and height 13 m |
+"""
+
+if __name__ == "__main__":
+    main()

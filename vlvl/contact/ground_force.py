@@ -109,7 +109,8 @@ class GroundForce(Component):
     Parameters
     ----------
     c : N/m^n
-        Normal contact stiffness. d : N.s/m normal contact damping. n : 1 stiffness exponent.
+        Normal contact stiffness. d : N.s/m normal contact damping. n : 1 stiffness exponent
+        (structural; 1 linear, 1.5 Hertzian).
     dampingLaw : structural
         ``"limited"`` (default, ElastoGap) or ``"linear"``.
     mu_pos : structural
@@ -134,7 +135,7 @@ class GroundForce(Component):
     frame_a = Port(Frame_a, "Contact point")
     c = Parameter(1.0e6, unit="N/m", min=0.0, description="Normal contact stiffness")
     d = Parameter(1.0e4, unit="N.s/m", min=0.0, description="Normal contact damping")
-    n = Parameter(1.0, unit="1", min=1.0, description="Exponent of the contact spring force")
+    n = Parameter(1.0, unit="1", min=1.0, structural=True, description="Exponent of the contact spring force")
     dampingLaw = Parameter("limited", structural=True, description="'limited' (ElastoGap) or 'linear'")  # noqa: N815
     mu_pos = Parameter(((0.0, 0.5),), structural=True, description="Friction coefficient vs sliding speed")
     peak = Parameter(1.0, unit="1", min=1.0, description="Static over sliding friction at v = 0")
@@ -187,7 +188,9 @@ class GroundForce(Component):
         inside = delta > 0
         self.eq(self.contact, inside)
         self.eq(self.penetration, delta)
-        f_c = ca.if_else(inside, self.c * ca.constpow(ca.fmax(delta, 0.0), self.n), 0.0)
+        # n is structural: the linear law has no power of delta (its derivatives at delta = 0 are exact)
+        pen = ca.fmax(delta, 0.0)
+        f_c = ca.if_else(inside, self.c * (pen if float(self.n) == 1.0 else ca.constpow(pen, float(self.n))), 0.0)
         f_d = self.d * ddelta
         if self.dampingLaw == "limited":
             f_d = ca.if_else(f_d > f_c, f_c, ca.if_else(f_d < -f_c, -f_c, f_d))

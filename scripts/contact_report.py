@@ -84,7 +84,7 @@ def slopes():
         res = model.simulate(t_end=1.0, dt_out=0.01)
         r = np.column_stack([res[f"body.r_0[{k}]"] for k in (1, 2, 3)])
         s = (r - r[0]) @ x0
-        rows.append((mu, math.tan(alpha), 2 * slope_acceleration(alpha, mu) * 1.0, 2 * s[-1]))
+        rows.append((mu, math.tan(alpha), slope_acceleration(alpha, mu), 2 * s[-1]))
     return rows
 
 
@@ -128,8 +128,8 @@ def main():
         L.append(f"| {name} | {tc:.9f} | {ts:.9f} | {e:.9f} | {es:.9f} |")
     L.append(f"\nLimited law: normal force between {fmin:.2e} N (zero up to the event location) and {fmax:.1f} N; "
              f"the linear law's restitution is exp(-zeta pi / sqrt(1 - zeta^2)).\n")
-    L.append("### Block on a 20 deg slope (m = 10 kg, rigid tangential form), distance after 1 s x 2\n")
-    L.append("| mu | tan(alpha) | closed form a [m/s2] | simulated 2 s(1 s) [m] |\n|---|---|---|---|")
+    L.append("### Block on a 20 deg slope from rest (m = 10 kg, rigid tangential form): acceleration\n")
+    L.append("| mu | tan(alpha) | closed form a [m/s2] | simulated 2 s(1 s)/(1 s)^2 [m/s2] |\n|---|---|---|---|")
     for mu, ta, a, s2 in slope_rows:
         L.append(f"| {mu} | {ta:.4f} | {a:.9f} | {s2:.9f} |")
     L.append("\n### Callisto (dry, 2600 kg) at rest on its skirt ring (8 points, c = 2e6 N/m)\n")
@@ -208,6 +208,16 @@ Nothing of CALLISTO's landing gear contact is public. All values are **assumed**
 | `mu_foot`, `mu_body` | 0.5, 0.4 | steel/aluminium pad on concrete; structure sliding on concrete |
 | `m_patch`, `c_t` | 1 kg, 2e6 N/m | numerical regularization of stick (small against the vehicle; stiff against the feet) |
 | body points | ring of 8 at r = 0.55 m on the skirt (z = 0); 4 lines at 45, 135, 225, 315 deg at z = 4, 8, 12.5 m | CALLISTO's public diameter 1.1 m and height 13 m |
+
+## Status
+
+* Done: `Brake`, `Ground` (fixed, slope, moving deck), `GroundForce`, `ContactPoints` with foot ports,
+  the vehicle wiring (`GenericVehicle` places the ground and connects `legsAssembly.foot_frames()` to
+  the contact's `foot_ports()`), Callisto standing on its skirt ring.
+* Not yet: the touchdown of Callisto on its legs (`callisto-touchdown`, `callisto-tipover`). With the
+  legs library connected to the feet, the consistent initialization of the combined model fails (the
+  Newton step of `solve_initial` becomes non-finite: the index reduction differentiates the patch
+  equations of the feet through the legs' loop), so these scenarios are not registered yet.
 """
 
 if __name__ == "__main__":

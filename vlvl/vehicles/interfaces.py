@@ -6,8 +6,10 @@ Every contract mounts on the structure frame F_S of the vehicle (``frame_struct`
 the matching group of its :class:`~vlvl.buses.VehicleBus` (``bus.tvc``, ``bus.legs``,
 ``bus.contact``). Frames and signs: ``vlvl/buses/vehicle_bus.py``.
 
-``TvcContract`` and ``NoTvc`` live in :mod:`vlvl.tvc.interfaces` (the TVC subsystem package); they
-are re-exported here so that ``from vlvl.vehicles.interfaces import TvcContract`` keeps working.
+The contracts live in their subsystem packages and are re-exported here, so that
+``from vlvl.vehicles.interfaces import TvcContract, LegsContract, ContactContract`` keeps working:
+``TvcContract``/``NoTvc`` in :mod:`vlvl.tvc.interfaces`, ``LegsContract``/``NoLegs`` in
+:mod:`vlvl.legs.interfaces`, ``ContactContract``/``NoContact`` in :mod:`vlvl.contact.interfaces`.
 
 =================  ===================================================================  ============
 contract           ports                                                                none variant
@@ -25,46 +27,8 @@ keeps these ports and may add its own; the slot check rejects a variant that mis
 """
 from __future__ import annotations
 
-import casadi as ca
+from ..contact.interfaces import ContactContract, NoContact  # noqa: F401 - re-exported
+from ..legs.interfaces import LegsContract, NoLegs  # noqa: F401 - re-exported
+from ..tvc.interfaces import NoTvc, TvcContract  # noqa: F401 - re-exported
 
-from ..core import BooleanInput, Bus, Component, Port
-from ..multibody.frames import Frame_a, Frame_b
-from ..tvc.interfaces import NoTvc, TvcContract  # noqa: F401 - moved to vlvl.tvc, re-exported here
-from ..legs.interfaces import LegsContract, NoLegs  # noqa: F401 - moved to vlvl.legs, re-exported here
-
-
-# LegsContract and NoLegs live in vlvl.legs.interfaces (imported above); re-exported here so that
-# ``from vlvl.vehicles.interfaces import LegsContract, NoLegs`` keeps working.
-
-
-class ContactContract(Component):
-    """Contract of the ground contact (paper §7).
-
-    Ports
-    -----
-    frame_struct : Frame
-        Structure frame F_S (contact points are positioned by the variant).
-    frame_ground : Frame
-        The ground: in :class:`~vlvl.vehicles.GenericVehicle` it is the world frame (the origin of the
-        world is on the ground, ``z`` up). A variant may in addition reach a ``Ground``
-        environment with ``vl.Outer``.
-    bus : Bus
-        Contact signals (joined to ``bus.contact``).
-    """
-
-    partial = True
-    frame_struct = Port(Frame_a, "Structure frame F_S")
-    frame_ground = Port(Frame_b, "Ground frame (world)")
-    bus = Port(Bus, "Contact signals")
-
-
-class NoContact(ContactContract):
-    """The none variant: no ground contact (free flight), nothing transmitted."""
-
-    partial = False
-
-    def equations(self):
-        Z = ca.SX.zeros(3)
-        for f in (self.frame_struct, self.frame_ground):
-            self.eq(f.f, Z)
-            self.eq(f.t, Z)
+__all__ = ["ContactContract", "LegsContract", "NoContact", "NoLegs", "NoTvc", "TvcContract"]

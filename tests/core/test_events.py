@@ -226,7 +226,7 @@ def test_table_input_integrates_exactly():
 def test_missing_and_unknown_inputs_are_errors():
     model = vl.compile(TableDriven())
     with pytest.raises(vl.VlvlError, match="input 'u' is not given"):
-        model.simulate(t_end=1.0)
+        model.simulate(t_end=1.0, strict_inputs=True)
     with pytest.raises(vl.VlvlError, match="unknown input"):
         model.simulate(t_end=1.0, inputs={"u": 1.0, "w": 2.0})
 

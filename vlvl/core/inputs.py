@@ -70,6 +70,11 @@ class _Table(_Signal):
     def breakpoints(self, t0, t1):
         return [float(x) for x in self.tt if t0 < x < t1]
 
+    def steps(self, t0, t1):
+        """Times listed twice (a jump of the value)."""
+        rep = self.tt[1:][np.diff(self.tt) == 0]
+        return [float(x) for x in rep if t0 < x < t1]
+
     def value(self, t, side="right"):
         """Table value at t; at a repeated time (a step) the right or left limit."""
         tt, vv = self.tt, self.vv
@@ -168,18 +173,23 @@ class _Callable(_Signal):
 class InputSet:
     """All inputs of one run, evaluated per integration interval."""
 
-    def __init__(self, layout, inputs: dict | None, t0, t1):
+    def __init__(self, layout, inputs: dict | None, t0, t1, strict: bool = False):
         inputs = dict(inputs or {})
         self.layout = layout
         self.signals = []   # aligned with layout.inputs
+        self.defaulted = []  # inputs that took their declared default (0 / false)
         names = [n for n, *_ in layout.inputs]
         used = set()
         for name, vtype, ia, ib in layout.inputs:
             spec, elem, key = self._lookup(inputs, name)
             if key is None:
-                raise InputError(f"input '{name}' is not given; pass inputs={{'{name.split('[')[0]}': ...}} "
-                                 f"(a constant, a callable of t or a (t, values) table). Model inputs: "
-                                 f"{', '.join(names)}")
+                if strict:
+                    raise InputError(f"input '{name}' is not given (strict_inputs=True); pass "
+                                     f"inputs={{'{name.split('[')[0]}': ...}} (a constant, a callable of t or "
+                                     f"a (t, values) table). Model inputs: {', '.join(names)}")
+                self.defaulted.append(name)
+                self.signals.append(_Const(name, vtype, 0.0))
+                continue
             used.add(key)
             self.signals.append(self._make(name, vtype, spec, elem))
         unknown = set(inputs) - used
@@ -226,9 +236,21 @@ class InputSet:
                 s.prepare(grid)
 
     def breakpoints(self, t0, t1):
+        """Every instant in (t0, t1) where an input piece ends (chunk boundaries)."""
         out = set()
         for s in self.signals:
             out.update(s.breakpoints(t0, t1))
+        return sorted(out)
+
+    def event_breakpoints(self, t0, t1):
+        """The breakpoints that need an event iteration: switches of Boolean/Integer inputs and
+        steps (repeated times) of Real tables. Kinks of a linear table only end a chunk."""
+        out = set()
+        for s in self.signals:
+            if s.vtype != "real" or not isinstance(s, _Table):
+                out.update(s.breakpoints(t0, t1))
+            else:
+                out.update(s.steps(t0, t1))
         return sorted(out)
 
     @property

@@ -281,6 +281,7 @@ class Model:
         # anything left symbolic that is not an argument is an internal error
         self.output_names = names
         self._output_index = {n: k for k, n in enumerate(names)}
+        self._out_expr = out      # per-name expressions: vlvl.core.recording plans cheap copies from them
         self.f_out = ca.Function("outputs", [L.W, L.P, L.D, L.U, L.t], [out], ["w", "p", "d", "u", "t"], ["y"])
 
     # ------------------------------------------------------------ evaluation helpers
@@ -515,7 +516,7 @@ class Model:
     def simulate(self, t_end: float = 1.0, dt_out: float | None = None, *, inputs=None, params=None,
                  start=None, t_start: float = 0.0, rtol: float = 1e-8, atol: float = 1e-10,
                  progress: bool = False, max_events: int = 100000, event_rows: bool = True,
-                 detect_dt: float | None = None, chunk: int = 256):
+                 detect_dt: float | None = None, chunk: int = 256, strict_inputs: bool = False):
         """Simulate from ``t_start`` to ``t_end``; returns a :class:`~vlvl.core.result.Result`.
 
         Parameters
@@ -524,7 +525,13 @@ class Model:
             End time and output grid step (s). Events are located exactly in
             between and recorded as extra rows (left and right limits).
         inputs : dict
-            Top-level input name -> constant, callable of t, or ``(t, values)`` table.
+            Top-level input name -> constant, callable of t, or ``(t, values)`` table. Inputs not
+            given take their declared default (0, false); ``res.metadata["defaulted_inputs"]``
+            lists them. Breakpoints of a Real table are linear kinks: they end an integration
+            chunk but are not events (steps, i.e. repeated times, and Boolean switches are).
+        strict_inputs : bool
+            Require every top-level input to be given (an :class:`~vlvl.core.inputs.InputError`
+            names the missing one).
         params, start : dict
             Overrides by dotted path of parameter defaults and start values.
         rtol, atol : float
@@ -535,7 +542,7 @@ class Model:
         from .simulator import Simulation
         sim = Simulation(self, t_start=t_start, t_end=t_end, dt_out=dt_out, inputs=inputs, params=params,
                          start=start, rtol=rtol, atol=atol, progress=progress, max_events=max_events,
-                         event_rows=event_rows, detect_dt=detect_dt, chunk=chunk)
+                         event_rows=event_rows, detect_dt=detect_dt, chunk=chunk, strict_inputs=strict_inputs)
         return sim.run()
 
     def export_fmu(self, path, fmi_version: str = "2.0", kind: str = "cs", **options):

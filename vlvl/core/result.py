@@ -22,16 +22,36 @@ class Result:
         Solver statistics: steps, residual evaluations, Jacobians, events, wall time.
     """
 
-    def __init__(self, model_name, t, names, values, events, stats, params=None, units=None):
+    def __init__(self, model_name, t, names, values, events, stats, params=None, units=None, metadata=None,
+                 bus_names=None):
         self.model_name = model_name
         self.t = np.asarray(t, dtype=float)
         self._names = list(names)
         self._index = {n: k for k, n in enumerate(self._names)}
-        self._values = np.asarray(values, dtype=float).reshape(len(self.t), len(self._names))
+        if hasattr(values, "column"):        # a lazy table (vlvl.core.recording.RecordedTable)
+            self._table, self._matrix = values, None
+        else:
+            self._table = None
+            self._matrix = np.asarray(values, dtype=float).reshape(len(self.t), len(self._names))
         self.events = list(events)
         self.stats = dict(stats)
         self.params = dict(params or {})
         self.units = dict(units or {})
+        self.metadata = dict(metadata or {})
+        self._bus_names = list(bus_names) if bus_names is not None else None
+
+    @property
+    def _values(self) -> np.ndarray:
+        """(rows, names) matrix of every recorded value (built on first use for a lazy table)."""
+        if self._matrix is None:
+            self._matrix = self._table.matrix()
+            self._table = None
+        return self._matrix
+
+    def _column(self, k: int) -> np.ndarray:
+        if self._matrix is None:
+            return self._table.column(k)
+        return self._matrix[:, k].copy()
 
     def names(self) -> list[str]:
         """Every recorded name (dotted paths, 1-based indices)."""
@@ -55,19 +75,19 @@ class Result:
             return self.t.copy()
         k = self._index.get(name)
         if k is not None:
-            return self._values[:, k].copy()
+            return self._column(k)
         if name in self.params:
             return np.full(self.t.shape, self.params[name])
         elems = self._elements(name)
         if elems:
             if elems[0][2] is None:
                 elems.sort(key=lambda e: e[1])
-                return np.stack([self._values[:, self._index[n]] for n, _, _ in elems], axis=1)
+                return np.stack([self._column(self._index[n]) for n, _, _ in elems], axis=1)
             rows = max(e[1] for e in elems)
             cols = max(e[2] for e in elems)
             out = np.zeros((len(self.t), rows, cols))
             for n, i, j in elems:
-                out[:, i - 1, j - 1] = self._values[:, self._index[n]]
+                out[:, i - 1, j - 1] = self._column(self._index[n])
             return out
         close = [n for n in self._names if name.rsplit(".", 1)[-1] in n][:8]
         raise VlvlError(f"'{name}' is not recorded in this result" +
@@ -91,10 +111,32 @@ class Result:
             return float(y[k])
         return float(y[k - 1] + (y[k] - y[k - 1]) * (t - t0) / (t1 - t0))
 
-    def to_csv(self, path, names=None):
-        """Write ``time`` and the chosen variables (default: all) to a CSV file."""
-        names = list(names) if names is not None else self._names
-        cols = [self[n] for n in names]
+    def bus_names(self) -> list[str]:
+        """Recorded names of the model's output bus (``bus.*`` signals); empty without a bus."""
+        return list(self._bus_names or [])
+
+    def to_csv(self, path, names=None, *, all_variables: bool = False):
+        """Write ``time`` and variables to a CSV file (full precision, one row per recorded time).
+
+        Parameters
+        ----------
+        path : str or path-like
+        names : list of str, optional
+            Variables to write (vector names expand to their elements). Default: the model's
+            output bus (:meth:`bus_names`) when it has one, every recorded variable otherwise.
+        all_variables : bool
+            Write every recorded variable.
+        """
+        if names is not None:
+            names = [e for n in names for e in ([n] if n in self._index or n in self.params
+                                                 else [x for x, _, _ in sorted(self._elements(n),
+                                                                               key=lambda e: (e[1], e[2] or 0))]
+                                                 or [n])]
+        elif all_variables or not self._bus_names:
+            names = self._names
+        else:
+            names = list(self._bus_names)
+        cols = [np.asarray(self[n], dtype=float) for n in names]
         with open(path, "w", newline="") as fh:
             w = csv.writer(fh)
             w.writerow(["time"] + names)

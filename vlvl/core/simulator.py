@@ -32,10 +32,85 @@ import numpy as np
 from .errors import InitializationError, SimulationError, VlvlError, ZenoError
 from .index_reduction import select_dummies, selection_has_choice, selection_quality
 from .initialization import solve_initial, start_vector
+from .evaluation import EvaluatorCache
 from .inputs import InputSet
+from .recording import OutputPlan, RecordedTable
 from .result import Result
+from .time_events import TimeRelations
 
 _LEVELS = (1, 2, 4, 8, 16, 32, 64, 128, 256, 512, 1024)
+
+
+def _level_floor(n):
+    """Largest chunk length in _LEVELS not above n (one cached integrator per length)."""
+    return max(k for k in _LEVELS if k <= n)
+
+
+def _level_below(n):
+    return max(k for k in _LEVELS if k < n)
+
+
+class _Plan:
+    """Points of one chunk and what happens at its end."""
+
+    __slots__ = ("pts", "time_event", "input_break", "input_time", "selection_ok")
+
+    def __init__(self, pts):
+        self.pts = pts
+        self.time_event = None
+        self.input_break = False
+        self.input_time = None
+        self.selection_ok = True
+
+
+def model_time_text(text, grid):
+    """Rewrite IDAS's scaled time in a solver message as model time.
+
+    IDAS runs in scaled time, one unit per interval of the call's grid ``grid`` (model times of
+    the call's start and its points): ``At t = 0.803428 and h = 4.9e-11`` becomes
+    ``At t = <model time> s and h = <step in s> s``.
+    """
+    if grid is None or not text or len(grid) < 2:
+        return text
+    tk = np.asarray(grid, dtype=float)
+    dt = np.diff(tk)
+
+    def seg(tau):
+        return int(min(max(np.floor(tau), 0), len(dt) - 1))
+
+    state = {"k": 0}
+
+    def sub_t(mo):
+        try:
+            tau = float(mo.group(1))
+        except ValueError:
+            return mo.group(0)
+        k = seg(tau)
+        state["k"] = k
+        return f"t = {tk[k] + dt[k] * (tau - k):.9g} s"
+
+    def sub_h(mo):
+        try:
+            return f"h = {float(mo.group(1)) * dt[state['k']]:.3g} s"
+        except ValueError:
+            return mo.group(0)
+    num = r"([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)"
+    text = re.sub(r"\bt = " + num + r"(?! s)", sub_t, text)
+    return re.sub(r"\bh = " + num + r"(?! s)", sub_h, text)
+
+
+def _evaluators(model) -> EvaluatorCache:
+    """Buffered evaluators of the model's functions (cached on the model, shared by its runs)."""
+    ev = model._integrators.get(("evaluators",))
+    if ev is None:
+        ev = EvaluatorCache()
+        L = model.layout
+        args = [L.W, L.P, L.D, L.U, L.t]
+        ev.f_ind_both = ca.Function("indicators_and_rates", args,
+                                    [model.f_ind(*args), model.f_ind_dot(*args)],
+                                    ["w", "p", "d", "u", "t"], ["g", "gdot"])
+        model._integrators[("evaluators",)] = ev
+    return ev
 
 
 def _diag(v):
@@ -43,34 +118,51 @@ def _diag(v):
     return sp.diags(np.asarray(v, dtype=float))
 
 
-class _captured_stderr:
-    """Capture what SUNDIALS prints on file descriptor 2 during a call (kept for error messages)."""
+class _StderrCapture:
+    """What SUNDIALS prints on file descriptor 2 during integrator calls, kept for error messages.
 
-    def __init__(self, sink: list):
-        self.sink = sink
+    One temporary file per run; each call only redirects the descriptor (two ``dup2``) and the
+    text is read back only when a call fails.
+    """
+
+    def __init__(self):
+        self.tmp = None
+        self.saved = None
+        self.mark = 0
 
     def __enter__(self):
         try:
+            if self.tmp is None:
+                self.tmp = tempfile.TemporaryFile(mode="w+b")
             sys.stderr.flush()
             self.saved = os.dup(2)
-            self.tmp = tempfile.TemporaryFile(mode="w+b")
+            self.mark = self.tmp.seek(0, 2)
             os.dup2(self.tmp.fileno(), 2)
-        except OSError:
+        except (OSError, ValueError):
             self.saved = None
         return self
 
     def __exit__(self, *exc):
-        if self.saved is None:
-            return False
-        os.dup2(self.saved, 2)
-        os.close(self.saved)
-        self.tmp.seek(0)
-        text = self.tmp.read().decode(errors="replace").strip()
-        self.tmp.close()
-        if text:
-            self.sink.append(text)
-            del self.sink[:-20]
+        if self.saved is not None:
+            os.dup2(self.saved, 2)
+            os.close(self.saved)
+            self.saved = None
         return False
+
+    def last_text(self) -> str:
+        """Text written during the last call (empty if none)."""
+        if self.tmp is None:
+            return ""
+        try:
+            self.tmp.seek(self.mark)
+            return self.tmp.read().decode(errors="replace").strip()
+        except (OSError, ValueError):
+            return ""
+
+    def close(self):
+        if self.tmp is not None:
+            self.tmp.close()
+            self.tmp = None
 
 
 class _Progress:
@@ -104,7 +196,7 @@ class Simulation:
     """One run of a compiled model. Holds all numeric state; the model stays immutable."""
 
     def __init__(self, model, *, t_start, t_end, dt_out, inputs, params, start, rtol, atol, progress,
-                 max_events, event_rows, detect_dt, chunk):
+                 max_events, event_rows, detect_dt, chunk, strict_inputs=False):
         if not (np.isfinite(t_start) and np.isfinite(t_end)) or t_end <= t_start:
             raise VlvlError(f"simulate(): t_end ({t_end}) must be finite and greater than t_start ({t_start})")
         self.m = model
@@ -118,7 +210,7 @@ class Simulation:
         self.params_in = params
         self.p = model.parameter_vector(params)
         self.start = start
-        self.inputs = InputSet(model.layout, inputs, self.t0, self.t1)
+        self.inputs = InputSet(model.layout, inputs, self.t0, self.t1, strict=strict_inputs)
         self.progress = _Progress(progress, self.t0, self.t1)
         self.max_events = max_events
         self.event_rows = event_rows
@@ -129,24 +221,36 @@ class Simulation:
                          ("show_eval_warnings", False))
         # fallbacks, tried in order when a call fails: (1) skip IDACalcIC (every restart is already
         # consistent; CalcIC's line search can fail spuriously on states near zero), (2) keep algebraic
-        # unknowns out of the error test (restarts where they change fast from ~0)
+        # unknowns out of the error test. (2) is what restarts of models with algebraic forces and
+        # accelerations need: IDACalcIC (IDA_YA_YDP_INIT) makes the algebraic unknowns and the state
+        # derivatives consistent but CasADi starts the algebraic derivatives at zero, so after a
+        # restart where an algebraic unknown moves (a ramp kink in a reference, a mode change) the
+        # first local error estimate of that unknown is ~h*dz/dt instead of O(h^2); for unknowns
+        # near zero (weight 1/atol) it fails for every h down to hmin (IDA_ERR_FAIL at t = 0).
+        # The order that worked is kept on the model, so later runs start with it.
         no_ic = tuple((k, False if k == "calc_ic" else v) for k, v in self.opts_key)
         self.opts_fallbacks = (no_ic, self.opts_key + (("suppress_algebraic", True),),
                                no_ic + (("suppress_algebraic", True),))
-        self._opts_order = [self.opts_key, *self.opts_fallbacks]
+        order_key = ("opts_order", self.opts_key)
+        if order_key not in model._integrators:
+            model._integrators[order_key] = [self.opts_key, *self.opts_fallbacks]
+        self._opts_order = model._integrators[order_key]
         self.cur_chunk = min(16, self.chunk)
         self.input_tol = max(1e-3 * self.rtol, 1e-13)
         # outputs
         self.rows_t, self.rows_w, self.rows_d, self.rows_u = [], [], [], []
         self.events = []
-        self._solver_messages = []
+        self._stderr = _StderrCapture()
         self.stats = {"steps": 0, "residual_evaluations": 0, "jacobian_evaluations": 0, "integrator_calls": 0,
                       "events": 0, "state_events": 0, "time_events": 0, "event_iterations": 0,
-                      "state_reselections": 0, "robust_calls": 0,
-                      "silent_relation_updates": 0}
+                      "state_reselections": 0, "robust_calls": 0, "option_fallbacks": 0,
+                      "silent_relation_updates": 0, "input_breakpoints": 0, "time_in_idas": 0.0}
         L = model.layout
         self.nv, self.nr, self.nc = len(L.dv), len(L.r), len(L.c)
         self.strict = model.relation_strict
+        self.ev = _evaluators(model)
+        self.time_rel = TimeRelations.of(model)
+        self.defaulted_inputs = list(self.inputs.defaulted)
 
     # ------------------------------------------------------------------ helpers
     def _grid(self):
@@ -170,6 +274,20 @@ class Simulation:
                 r[i] = val
         return r
 
+    # single-point evaluations through CasADi function buffers (no DM conversion)
+    def _ind(self, w, p, d, u, t):
+        return self.ev.get(self.m.f_ind).first(w, p, d, u, np.array([t], dtype=float))
+
+    def _evt(self, w, p, d, u, t):
+        return self.ev.get(self.m.f_event)(w, p, d, u, np.array([t], dtype=float))
+
+    def _res(self, w, p, d, u, t):
+        return self.ev.get(self.m.f_res).first(w, p, d, u, np.array([t], dtype=float))
+
+    def _jac(self, w, d, u, t):
+        """Residual Jacobian with respect to every unknown (SciPy CSC)."""
+        return self.ev.get(self.m.f_jac).sparse_first(w, self.p, d, u, np.array([t], dtype=float))
+
     def _d(self, dv, r, c):
         return np.concatenate([dv, r, c])
 
@@ -182,7 +300,7 @@ class Simulation:
     def _component_of_failure(self, w, d, u, t):
         """Name the component whose equations are not finite or most violated."""
         try:
-            F = np.asarray(self.m.f_res(w, self.p, d, u, t)).ravel()
+            F = self._res(w, self.p, d, u, t)
         except Exception:  # noqa: BLE001
             return None
         eqs = self.m.reduced.equations
@@ -192,6 +310,9 @@ class Simulation:
         if F.size:
             return eqs[int(np.argmax(np.abs(F)))].component or "(root)"
         return None
+
+    def _close_stderr(self):
+        self._stderr.close()
 
     def _fail(self, msg, t, w=None, d=None, u=None, exc=None):
         comp = self._component_of_failure(w, d, u, t) if w is not None else None
@@ -215,7 +336,7 @@ class Simulation:
         dv = L.dv_start.copy()
         c = np.ones(self.nc)          # when conditions true at start do not fire (Modelica)
         r = np.zeros(self.nr)
-        g = np.asarray(m.f_ind(w_start, self.p, self._d(dv, r, c), u0, self.t0)).ravel()
+        g = self._ind(w_start, self.p, self._d(dv, r, c), u0, self.t0)
         r = self._rel_from_g(g, None)
         w = w_start
         for it in range(30):
@@ -228,7 +349,7 @@ class Simulation:
                 trial = getattr(exc, "trial", None)
                 if trial is None or self.nr == 0 or it == 29:
                     raise
-                g = np.asarray(m.f_ind(trial, self.p, d, u0, self.t0)).ravel()
+                g = self._ind(trial, self.p, d, u0, self.t0)
                 r_new = self._rel_from_g(g, r)
                 if np.array_equal(r_new, r):
                     raise
@@ -236,11 +357,11 @@ class Simulation:
                 w = np.where(np.isfinite(trial), trial, w)
                 continue
             # relations at the solved point first: the discrete equations must see them
-            r_new = self._rel_from_g(np.asarray(m.f_ind(w, self.p, d, u0, self.t0)).ravel(), r)
+            r_new = self._rel_from_g(self._ind(w, self.p, d, u0, self.t0), r)
             if not np.array_equal(r_new, r):
                 r = r_new
                 continue
-            dv_new, cond, _, _ = [np.asarray(x).ravel() for x in m.f_event(w, self.p, d, u0, self.t0)]
+            dv_new, cond, _, _ = self._evt(w, self.p, d, u0, self.t0)
             if np.array_equal(dv_new, dv) and np.array_equal(cond, c):
                 break
             dv, c = dv_new, cond
@@ -251,8 +372,7 @@ class Simulation:
         return w, d, u0, dummies
 
     def _jac_fn(self, w, d, u, t):
-        from .initialization import _sparse
-        J = _sparse(self.m.f_jac(w, self.p, d, u, t)).tocsr()
+        J = self._jac(w, d, u, t).tocsr()
 
         def at(rows, cols):
             return J[rows][:, cols].toarray()
@@ -266,100 +386,221 @@ class Simulation:
 
     # ------------------------------------------------------------------ run
     def run(self) -> Result:
+        """Integrate from ``t_start`` to ``t_end``; returns the :class:`Result`.
+
+        Each pass of the loop is one chunk, in named stages a profiler can attribute time to:
+        :meth:`_plan` (points of the chunk: output/detection grid, the next time event, the input
+        fit), :meth:`_advance` (IDAS over the points), :meth:`_detect` (zero crossings, with
+        :meth:`_localize` inside), :meth:`_record_chunk` (output rows), :meth:`_event`
+        (event iteration at a state or time event) and :meth:`_adapt` (next chunk length).
+        """
         wall0 = _time.perf_counter()
-        m = self.m
         w, d, u, dummies = self.initialize()
         self.dummies = dummies
         self.u_chunk = u
         self._record(self.t0, w, d, u)
+        self._check_finite(self.t0, w[:, None], np.array([self.t0]), d, u)
         t = self.t0
-        grid = self._grid()
-        # detection points subdivide every output interval uniformly: equal intervals do not restart IDAS
-        n_sub = max(1, int(np.ceil(self.dt_out / self.detect_dt - 1e-9)))
-        if n_sub > 1:
-            frac = np.arange(n_sub) / n_sub
-            dgrid = np.concatenate([(grid[:-1, None] + np.diff(grid)[:, None] * frac[None, :]).ravel(), grid[-1:]])
-        else:
-            dgrid = grid
-        tevents = self.inputs.breakpoints(self.t0, self.t1)
-        out_set = set(np.round(grid, 12).tolist())
+        self._setup_grids()
         self._event_history = {}
         self._choice_cache = {}
         try:
             while t < self.t1 - 1e-14 * max(1.0, abs(self.t1)):
-                nxt_te = next((te for te in tevents if te > t + 1e-14 * max(1.0, abs(t))), self.t1)
-                rem = dgrid[(dgrid > t + 1e-13 * max(1.0, abs(t))) & (dgrid < nxt_te - 1e-13 * max(1.0, abs(nxt_te)))]
-                pts = np.append(rem, nxt_te) if len(rem) < self.cur_chunk else rem[:self.cur_chunk]
-                n = max(k for k in _LEVELS if k <= len(pts))
-                pts = pts[:n]
-                while True:   # inputs are polynomials on the chunk: shorten it until they fit
-                    u, err = self.inputs.vector(t, float(pts[-1]), with_error=True)
-                    if err <= self.input_tol or len(pts) == 1:
-                        break
-                    pts = pts[:max(k for k in _LEVELS if k < len(pts))]
-                self.u_chunk = u
-                pending = None
-                tr = self._next_time_relation(t, float(pts[-1]), w, d)
-                if tr is not None:      # a relation on time alone: an exact time event
-                    t_ev, crossed_t = tr
-                    pts = np.append(pts[pts < t_ev - 1e-13 * max(1.0, abs(t_ev))], t_ev)
-                    n = max(k for k in _LEVELS if k <= len(pts))
-                    if n == len(pts):
-                        pending = crossed_t
-                    pts = pts[:n]
-                n_try = len(pts)
-                W, ok_upto = self._integrate(t, w, d, pts)
-                pts = pts[:ok_upto]
-                if ok_upto < n_try:
-                    pending = None
-                k_bad = self._first_bad_selection(pts, W, d)
-                if k_bad is not None:
-                    pts, W = pts[:k_bad + 1], W[:, :k_bad + 1]
-                # event detection on the chunk
+                plan = self._plan(t, w, d)
+                u = self.u_chunk
+                W, pts, complete = self._advance(t, w, d, plan)
                 hit, d = self._detect(t, w, d, pts, W)
                 if hit is None:
-                    for k, tk in enumerate(pts):
-                        if self._is_output(tk, out_set):
-                            self._record(tk, W[:, k], d, u)
+                    self._record_chunk(pts, W, d, u, len(pts))
                     t, w = float(pts[-1]), W[:, -1].copy()
-                    if pending is not None:
-                        desc = "; ".join(f"{m.relation_info[i][0] or '(root)'}: {m.relation_info[i][1]}"
-                                         f" becomes {'true' if v else 'false'}" for i, v in pending.items())
-                        w, d = self._event(t, w, d, u, pending, desc)
-                        self.stats["time_events"] += 1
-                        hit = True   # restart short, like after any event
-                    elif abs(t - nxt_te) <= 1e-13 * max(1.0, abs(t)) and t < self.t1:
-                        u = self.inputs.vector(t, min(t + self.detect_dt, self.t1))
-                        w, d = self._event(t, w, d, u, {}, "time event (input)")
-                        self.stats["time_events"] += 1
+                    if complete and plan.time_event is not None:
+                        w, d = self._time_event(t, w, d, u, plan.time_event)
+                        hit = True       # restart short, like after any event
+                    elif complete and plan.input_break and t < self.t1:
+                        w, d = self._input_break(t, w, d, plan)
                 else:
                     k, te, we, crossed = hit
-                    for j in range(k):
-                        if self._is_output(pts[j], out_set):
-                            self._record(pts[j], W[:, j], d, u)
-                    desc = "; ".join(f"{m.relation_info[i][0] or '(root)'}: {m.relation_info[i][1]}"
-                                     f" becomes {'true' if v else 'false'}" for i, v in crossed.items())
-                    w, d = self._event(te, we, d, u, crossed, desc)
-                    self.stats["state_events"] += 1
+                    self._record_chunk(pts, W, d, u, k)
+                    w, d = self._state_event(te, we, d, u, crossed)
                     t = te
-                    self._check_zeno(te, tuple(sorted(crossed.items())), w, d, u)
-                if k_bad is not None or hit is not None:
-                    self._maybe_reselect(t, w, d)
-                # chunk length adapts: short after events or trouble, doubling while all is quiet
-                if hit is None and k_bad is None and ok_upto == n_try:
-                    self.cur_chunk = min(2 * self.cur_chunk, self.chunk)
-                else:
-                    self.cur_chunk = min(16, self.chunk)
+                self._adapt(t, w, d, hit is not None, complete, plan.selection_ok)
                 self.progress.update(t)
         except SimulationError:
             raise
         except VlvlError as exc:
             self._fail(str(exc), t, w, d, u, exc)
+        finally:
+            self._close_stderr()
         self.progress.close()
         self.stats["wall_time"] = _time.perf_counter() - wall0
         self.stats["real_time_factor"] = (self.t1 - self.t0) / self.stats["wall_time"] \
             if self.stats["wall_time"] > 0 else float("inf")
-        return self._result()
+        res = self._result()
+        self._check_outputs(res)
+        return res
+
+    # ------------------------------------------------------------------ stages
+    def _setup_grids(self):
+        """Output grid, detection grid (uniform subdivision: equal intervals do not restart IDAS),
+        input breakpoints and the per-run cache of time-relation instants."""
+        grid = self._grid()
+        n_sub = max(1, int(np.ceil(self.dt_out / self.detect_dt - 1e-9)))
+        if n_sub > 1:
+            frac = np.arange(n_sub) / n_sub
+            dgrid = np.concatenate([(grid[:-1, None] + np.diff(grid)[:, None] * frac[None, :]).ravel(),
+                                    grid[-1:]])
+        else:
+            dgrid = grid
+        self.grid, self.dgrid = grid, dgrid
+        self.out_set = set(np.round(grid, 12).tolist())
+        self.tevents = np.asarray(self.inputs.breakpoints(self.t0, self.t1), dtype=float)
+        self.tevents_event = set(self.inputs.event_breakpoints(self.t0, self.t1))
+        self.time_rel.start_run(dgrid)
+
+    def _plan(self, t, w, d):
+        """Points of the next chunk: detection points up to the next input breakpoint or time event,
+        a power-of-two count (one cached integrator per count), inputs polynomial on the chunk."""
+        tol_t = 1e-14 * max(1.0, abs(t))
+        k_te = int(np.searchsorted(self.tevents, t + tol_t, side="right"))
+        nxt_te = float(self.tevents[k_te]) if k_te < len(self.tevents) else self.t1
+        lo = np.searchsorted(self.dgrid, t + 1e-13 * max(1.0, abs(t)), side="right")
+        hi = np.searchsorted(self.dgrid, nxt_te - 1e-13 * max(1.0, abs(nxt_te)), side="left")
+        rem = self.dgrid[lo:max(lo, hi)]
+        pts = np.append(rem, nxt_te) if len(rem) < self.cur_chunk else rem[:self.cur_chunk]
+        pts = pts[:_level_floor(len(pts))]
+        while True:   # inputs are polynomials on the chunk: shorten it until they fit
+            u, err = self.inputs.vector(t, float(pts[-1]), with_error=True)
+            if err <= self.input_tol or len(pts) == 1:
+                break
+            pts = pts[:_level_below(len(pts))]
+        self.u_chunk = u
+        plan = _Plan(pts)
+        plan.input_break = abs(float(pts[-1]) - nxt_te) <= 1e-13 * max(1.0, abs(nxt_te))
+        plan.input_time = nxt_te
+        tr = self.time_rel.next_event(t, float(pts[-1]), self.t1, self.p, d, u, d[self.nv:self.nv + self.nr])
+        if tr is not None:      # a relation on time alone: an exact time event ends the chunk
+            t_ev, crossed_t = tr
+            pts = np.append(pts[pts < t_ev - 1e-13 * max(1.0, abs(t_ev))], t_ev)
+            n = _level_floor(len(pts))
+            if n == len(pts):
+                plan.time_event = (t_ev, crossed_t)
+                plan.input_break = plan.input_break and t_ev == float(plan.pts[-1])
+            else:
+                plan.input_break = False
+            plan.pts = pts[:n]
+        return plan
+
+    def _advance(self, t, w, d, plan):
+        """IDAS over the planned points; stops early where the state selection degrades.
+
+        Returns ``(W, pts, complete)``: solutions at the points reached and whether the whole plan
+        was integrated (a pending time event or input break then applies at its end).
+        """
+        n_try = len(plan.pts)
+        W, ok_upto = self._integrate(t, w, d, plan.pts)
+        pts = plan.pts[:ok_upto]
+        k_bad = self._first_bad_selection(pts, W, d)
+        if k_bad is not None:
+            pts, W = pts[:k_bad + 1], W[:, :k_bad + 1]
+        plan.selection_ok = k_bad is None
+        complete = ok_upto == n_try and k_bad is None
+        self._check_finite(t, W, pts, d, self.u_chunk)
+        return W, pts, complete
+
+    def _record_chunk(self, pts, W, d, u, upto):
+        """Output rows: the points of the chunk before index ``upto`` that lie on the output grid."""
+        out = self.out_set
+        for k in range(upto):
+            if round(float(pts[k]), 12) in out:
+                self._record(float(pts[k]), W[:, k], d, u)
+
+    def _time_event(self, t, w, d, u, time_event):
+        t_ev, crossed = time_event
+        desc = self._describe(crossed)
+        w, d = self._event(t, w, d, u, crossed, desc)
+        self.stats["time_events"] += 1
+        return w, d
+
+    def _input_break(self, t, w, d, plan):
+        """End of an input piece. Breakpoints of a linear (continuous) table only end the chunk
+        (IDAS restarts with the next piece's polynomial, no event iteration, nothing in
+        ``res.events``); discrete input switches run the event iteration."""
+        u = self.inputs.vector(t, min(t + self.detect_dt, self.t1))
+        if t not in self.tevents_event:
+            self.u_chunk = u
+            self.stats["input_breakpoints"] += 1
+            return self._consistent(t, w, d, u), d
+        w, d = self._event(t, w, d, u, {}, "time event (input)")
+        self.stats["time_events"] += 1
+        return w, d
+
+    def _state_event(self, te, we, d, u, crossed):
+        w, d = self._event(te, we, d, u, crossed, self._describe(crossed))
+        self.stats["state_events"] += 1
+        self._check_zeno(te, tuple(sorted(crossed.items())), w, d, u)
+        return w, d
+
+    def _adapt(self, t, w, d, had_event, complete, selection_ok):
+        """Re-check the state selection after trouble; the chunk doubles while all is quiet and is
+        short after events or trouble."""
+        if had_event or not selection_ok:
+            self._maybe_reselect(t, w, d)
+        if not had_event and complete:
+            self.cur_chunk = min(2 * self.cur_chunk, self.chunk)
+        else:
+            self.cur_chunk = min(16, self.chunk)
+
+    def _describe(self, crossed):
+        m = self.m
+        return "; ".join(f"{m.relation_info[i][0] or '(root)'}: {m.relation_info[i][1]}"
+                         f" becomes {'true' if v else 'false'}" for i, v in crossed.items())
+
+    # ------------------------------------------------------------------ finite values
+    def _check_finite(self, t, W, pts, d, u):
+        """Stop with a SimulationError naming the variable and its component at the first
+        non-finite value of an unknown (the rows before it are kept in the partial result)."""
+        if np.isfinite(W).all():
+            return
+        bad_cols = np.flatnonzero(~np.isfinite(W).all(axis=0))
+        k = int(bad_cols[0])
+        j = int(np.flatnonzero(~np.isfinite(W[:, k]))[0])
+        self._record_chunk(pts, W, d, u, k)
+        unk = self.m.reduced.unknowns[j]
+        comp = self._component_of_unknown(unk.name)
+        val = W[j, k]
+        self.progress.close()
+        res = self._result(partial=True)
+        tk = float(pts[k])
+        raise SimulationError(f"simulation of {self.m.name} failed at t = {tk:.9g} s (component {comp}): "
+                              f"{unk.name} became {val} (not finite)", time=tk, component=comp, result=res)
+
+    def _check_outputs(self, res):
+        """Recorded names that are not finite although every unknown is (a derived quantity such as
+        ``sqrt`` of a negative value): the run stops there, naming the variable."""
+        table = res._table
+        if table is None or table.plan.n_computed == 0 or table.n_rows == 0:
+            return
+        C = table._comp()
+        ok = np.isfinite(C)
+        if ok.all():
+            return
+        k = int(np.flatnonzero(~ok.all(axis=0))[0])
+        j = int(np.flatnonzero(~ok[:, k])[0])
+        names = np.flatnonzero((table.plan.kinds == 3) & (table.plan.src == j))
+        name = self.m.output_names[int(names[0])] if names.size else f"output {j}"
+        comp = self._component_of_unknown(name)
+        tk = float(table.T[k])
+        keep = np.flatnonzero(table.T < tk)
+        partial = self._result(partial=True, upto=len(keep))
+        raise SimulationError(f"simulation of {self.m.name} failed at t = {tk:.9g} s (component {comp}): "
+                              f"{name} became {C[j, k]} (not finite)", time=tk, component=comp, result=partial)
+
+    def _component_of_unknown(self, name):
+        info = self.m._var_info.get(name)
+        comp = getattr(info, "component", None) if info is not None else None
+        if comp is None:
+            comp = name.rsplit(".", 1)[0] if "." in name else "(root)"
+        return comp or "(root)"
 
     def _is_output(self, tk, out_set):
         return round(float(tk), 12) in out_set
@@ -401,6 +642,7 @@ class Simulation:
 
     # ------------------------------------------------------------------ integration
     def _call(self, t, w, d, pts, opts=None):
+        """One IDAS call over ``pts`` (scaled time: unit intervals); returns every unknown there."""
         m = self.m
         n = len(pts)
         info = m.partition_info(self.dummies)
@@ -409,42 +651,45 @@ class Simulation:
         tk = np.concatenate([[t], pts])
         dt = np.diff(tk)
         c = tk[:-1] - dt * np.arange(n)
+        self._call_grid = tk
         U = np.vstack([dt, c])
         pd = np.concatenate([self.p, d, self.u_chunk])
-        with _captured_stderr(self._solver_messages):
-            out = integ(x0=w[states] if states else np.zeros(1), z0=w[zrem], p=pd, u=U)
+        t_in = _time.perf_counter()
+        try:
+            with self._stderr:
+                out = integ(x0=w[states] if states else np.zeros(1), z0=w[zrem], p=pd, u=U)
+        finally:
+            self.stats["time_in_idas"] += _time.perf_counter() - t_in
         st = integ.stats()
         self.stats["steps"] += int(st.get("nsteps", 0))
         self.stats["residual_evaluations"] += int(st.get("nfevals", 0))
         self.stats["jacobian_evaluations"] += int(st.get("nlinsetups", 0))
         self.stats["integrator_calls"] += 1
-        W = np.zeros((len(w), n))
-        X = np.asarray(out["xf"]).reshape(-1, n)
-        Z = np.asarray(out["zf"]).reshape(len(zrem), n)
-        if states:
-            W[states, :] = X
+        W = np.empty((len(w), n))
+        X = out["xf"].full().reshape(-1, n) if states else np.zeros((0, n))
+        Z = out["zf"].full().reshape(len(zrem), n)
+        W[states, :] = X
         W[zrem, :] = Z
         if elim:
-            W[elim, :] = m.eval_columns(info["reconstruct"], n, X if states else np.zeros((0, n)), Z, self.p, d,
-                                        self.u_chunk, np.asarray(pts, dtype=float)).reshape(len(elim), n)
+            W[elim, :] = self.ev.get(info["reconstruct"], n, (True, True, False, False, False, True))(
+                X, Z, self.p, d, self.u_chunk, np.asarray(pts, dtype=float))[0].reshape(len(elim), n)
         return W
 
     def _call_robust(self, t, w, d, pts):
-        """``_call`` trying the IDAS option sets in order, the last successful one first (sticky).
-
-        A failed attempt can cost up to ``max_num_steps`` steps, so a model that needs a fallback
-        (stiff switching with algebraic unknowns) should not pay for the failing default every call.
-        """
+        """``_call`` trying the IDAS option sets in order, the last successful one first (sticky,
+        kept on the model across runs; see ``opts_fallbacks``)."""
         err = None
         for k, opts in enumerate(self._opts_order):
             try:
                 W = self._call(t, w, d, pts, opts)
             except RuntimeError as exc:
                 err = err or exc
+                self._last_solver_text = self._stderr.last_text() or getattr(self, "_last_solver_text", "")
                 continue
             if k:
+                self.stats["option_fallbacks"] += k
                 self._opts_order.insert(0, self._opts_order.pop(k))
-            if opts is not self.opts_key:
+            if opts != self.opts_key:
                 self.stats["robust_calls"] += 1
             return W
         raise err
@@ -458,15 +703,19 @@ class Simulation:
             except RuntimeError as exc:
                 if n > 1:
                     # an event or a degenerate state selection inside may have broken the stretch
-                    n = max(k for k in _LEVELS if k < n)
+                    n = _level_below(n)
                     continue
-                msg = str(exc)
+                msg = self._model_time_text(str(exc))
                 detail = re.findall(r'(IDA_\w+|"[A-Z_]+")', msg)
-                said = self._solver_messages[-1].splitlines()[-1] if self._solver_messages else ""
+                said = getattr(self, "_last_solver_text", "")
+                said = self._model_time_text(said.splitlines()[-1]) if said else ""
                 self._fail(f"IDAS could not integrate beyond this point "
                            f"({', '.join(detail[:2]) or msg.strip().splitlines()[-1]})"
                            + (f"; IDAS says: {said}" if said else ""),
                            t, w, d, self.u_chunk, exc)
+
+    def _model_time_text(self, text):
+        return model_time_text(text, getattr(self, "_call_grid", None))
 
     def _first_bad_selection(self, pts, W, d, threshold=0.2):
         """First grid index where the dummy-derivative choice has become ill-conditioned."""
@@ -488,39 +737,6 @@ class Simulation:
     # ------------------------------------------------------------------ events
     def _signs(self, g):
         return np.where(self.strict if np.ndim(g) == 1 else self.strict[:, None], g > 0, g >= 0)
-
-    def _next_time_relation(self, t, t_end, w, d):
-        """First switching instant in (t, t_end] of a relation that depends on time only (bisection)."""
-        tmask = self.m.relation_time_only
-        if not tmask.any() or t_end <= t:
-            return None
-        m = self.m
-        r = d[self.nv:self.nv + self.nr]
-        ts = np.linspace(t, t_end, 65)
-        G = m.eval_columns(m.f_ind, 65, w, self.p, d, self.u_chunk, ts).reshape(self.nr, 65)
-        best = None
-        for i in np.flatnonzero(tmask):
-            s = (G[i] > 0 if self.strict[i] else G[i] >= 0).astype(float)
-            k = np.flatnonzero((s[1:] != r[i]) & (np.abs(G[i, 1:]) > 1e-12))
-            if not k.size:
-                continue
-            a, b = ts[k[0]], ts[k[0] + 1]
-            if best is not None and a >= best[0]:
-                continue
-            for _ in range(80):
-                mid = 0.5 * (a + b)
-                gm = float(np.asarray(m.f_ind(w, self.p, d, self.u_chunk, mid)).ravel()[i])
-                if (gm > 0 if self.strict[i] else gm >= 0) != bool(r[i]) and abs(gm) > 1e-12:
-                    b = mid
-                else:
-                    a = mid
-                if b - a <= 1e-14 * max(1.0, abs(b)):
-                    break
-            if best is None or b < best[0]:
-                best = (b, {int(i): 1.0 - r[i]})
-            elif b == best[0]:
-                best[1][int(i)] = 1.0 - r[i]
-        return best
 
     def _flags(self, G, GD, tk, r):
         """Per relation and interval: a sure crossing (sign at the end differs from the relation value)
@@ -556,9 +772,9 @@ class Simulation:
     def _indicators(self, Wk, d, tk):
         m = self.m
         n = len(tk)
-        G = m.eval_columns(m.f_ind, n, Wk, self.p, d, self.u_chunk, tk).reshape(self.nr, n)
-        GD = m.eval_columns(m.f_ind_dot, n, Wk, self.p, d, self.u_chunk, tk).reshape(self.nr, n)
-        return G, GD
+        G, GD = self.ev.get(self.ev.f_ind_both, n, (True, False, False, False, True))(
+            Wk, self.p, d, self.u_chunk, np.asarray(tk, dtype=float))
+        return G.reshape(self.nr, n), GD.reshape(self.nr, n)
 
     def _detect(self, t, w, d, pts, W):
         """First event in the chunk: (interval, t_e, w_e, crossed) or None; also the updated d.
@@ -585,8 +801,7 @@ class Simulation:
             if idx.size and not suspect[:, k - k0].any() and not m.relation_in_equations[idx].any():
                 dd = d.copy()
                 dd[self.nv + idx] = S[idx, k - k0 + 1]
-                dv_new, cond, fire, _ = [np.asarray(x).ravel() for x in
-                                         m.f_event(Wk[:, k + 1], self.p, dd, self.u_chunk, tk[k + 1])]
+                dv_new, cond, fire, _ = self._evt(Wk[:, k + 1], self.p, dd, self.u_chunk, tk[k + 1])
                 if not fire.any() and np.array_equal(dv_new, d[:self.nv]):
                     dd[self.nv + self.nr:] = cond
                     d = dd
@@ -660,7 +875,7 @@ class Simulation:
         c = d[self.nv + self.nr:].copy()
         if self.event_rows:
             self._record(t, w, d, u)
-        r = self._rel_from_g(np.asarray(m.f_ind(w, self.p, d, u, t)).ravel(), r, crossed)
+        r = self._rel_from_g(self._ind(w, self.p, d, u, t), r, crossed)
         fired_any = []
         frozen = set(crossed)        # the crossing relations keep the side they crossed to
         for it in range(100):
@@ -668,18 +883,18 @@ class Simulation:
             dd = self._d(dv, r, c)
             w = self._consistent(t, w, dd, u)
             # relations at the new continuous solution, before the discrete equations use them
-            r_now = self._rel_from_g(np.asarray(m.f_ind(w, self.p, dd, u, t)).ravel(), r,
+            r_now = self._rel_from_g(self._ind(w, self.p, dd, u, t), r,
                                      {i: r[i] for i in frozen})
             if not np.array_equal(r_now, r):
                 r = r_now
                 continue
-            dv_new, cond, fire, w_new = [np.asarray(x).ravel() for x in m.f_event(w, self.p, dd, u, t)]
+            dv_new, cond, fire, w_new = self._evt(w, self.p, dd, u, t)
             if np.any(fire):
                 fired_any += [(m.flat.whens[j].component or "(root)") +
                               (f" ({m.flat.whens[j].description})" if m.flat.whens[j].description else "")
                               for j in np.flatnonzero(fire)]
             reinit = not np.array_equal(w_new, w)
-            g = np.asarray(m.f_ind(w_new, self.p, self._d(dv_new, r, cond), u, t)).ravel()
+            g = self._ind(w_new, self.p, self._d(dv_new, r, cond), u, t)
             r_new = self._rel_from_g(g, r)
             if not reinit and not np.any(fire) and np.array_equal(dv_new, dv) and np.array_equal(r_new, r) \
                     and np.array_equal(cond, c):
@@ -706,18 +921,19 @@ class Simulation:
         diode bridge mixes 1e-6 ohm and 1e5 siemens). Falls back to CasADi's rootfinder.
         """
         import scipy.sparse.linalg as spla
-        from .initialization import _sparse
         m = self.m
         states, algs = m._partition(self.dummies)
         if not algs:
             return w
         w = w.copy()
         scale_z = np.array([abs(m.reduced.unknowns[j].nominal or 1.0) for j in algs])
-        F = np.asarray(m.f_res(w, self.p, d, u, t)).ravel()
+        F = self._res(w, self.p, d, u, t)
+        if not np.any(F):
+            return w          # already consistent to the last bit (a kink, a relation nothing uses)
         for it in range(50):
             if not np.all(np.isfinite(F)):
                 break
-            J = _sparse(m.f_jac(w, self.p, d, u, t)).tocsc()[:, algs]
+            J = self._jac(w, d, u, t)[:, algs]
             cs = np.maximum(scale_z, np.abs(w[algs]))
             Jc = J @ _diag(cs)
             rs = np.asarray(abs(Jc).max(axis=1).todense()).ravel()
@@ -733,7 +949,7 @@ class Simulation:
             for _ in range(20):
                 wt = w.copy()
                 wt[algs] += lam * step
-                Ft = np.asarray(m.f_res(wt, self.p, d, u, t)).ravel()
+                Ft = self._res(wt, self.p, d, u, t)
                 if np.all(np.isfinite(Ft)) and np.linalg.norm(Ft / rs) < (1 - 1e-4 * lam) * base + 1e-300:
                     break
                 lam *= 0.5
@@ -765,18 +981,40 @@ class Simulation:
                 self.stats["state_reselections"] += 1
 
     # ------------------------------------------------------------------ result
-    def _result(self, partial=False):
+    def _result(self, partial=False, upto=None):
+        """The :class:`Result`: raw rows, every recorded name evaluated lazily from them
+        (:class:`~vlvl.core.recording.RecordedTable`)."""
         m = self.m
-        n = len(self.rows_t)
-        if n == 0:
-            Y = np.zeros((0, len(m.output_names)))
-        else:
-            Wm = np.stack(self.rows_w, axis=1)
-            Dm = np.stack(self.rows_d, axis=1) if m.layout.nd else np.zeros((0, n))
-            Um = np.stack(self.rows_u, axis=1) if m.layout.uin else np.zeros((0, n))
-            Y = m.eval_columns(m.f_out, n, Wm, self.p, Dm, Um, np.array(self.rows_t)).reshape(-1, n).T
+        n = len(self.rows_t) if upto is None else int(upto)
+        L = m.layout
+        T = np.array(self.rows_t[:n], dtype=float)
+        Wm = np.stack(self.rows_w[:n], axis=1) if n else np.zeros((len(L.w), 0))
+        Dm = np.stack(self.rows_d[:n], axis=1) if n and L.nd else np.zeros((L.nd, n))
+        Um = np.stack(self.rows_u[:n], axis=1) if n and L.uin else np.zeros((len(L.uin), n))
+        table = RecordedTable(OutputPlan.of(m), T, Wm, self.p, Dm, Um)
         stats = dict(self.stats)
         stats["partial"] = partial
         units = {n_: (m._var_info[n_].unit if n_ in m._var_info else "") for n_ in m.output_names}
-        return Result(m.name, np.array(self.rows_t), m.output_names, Y, self.events, stats,
-                      params=dict(zip(m.layout.p_names, self.p)), units=units)
+        meta = {"defaulted_inputs": list(self.defaulted_inputs), "rtol": self.rtol, "atol": self.atol,
+                "t_start": self.t0, "t_end": self.t1, "dt_out": self.dt_out}
+        return Result(m.name, T, m.output_names, table, self.events, stats,
+                      params=dict(zip(L.p_names, self.p)), units=units, metadata=meta,
+                      bus_names=bus_signal_names(m))
+
+
+def bus_signal_names(model) -> list:
+    """Recorded names of the model's output bus: every ``bus.*`` signal (at the root or one level
+    down, e.g. ``vehicle.bus.kinematics.r_0[1]``); empty if the model has no bus."""
+    cached = model._integrators.get(("bus_names",))
+    if cached is None:
+        names = model.output_names
+        root = [n for n in names if n.startswith("bus.")]
+        if root:
+            cached = root
+        else:
+            prefixes = sorted({n.split(".bus.", 1)[0] for n in names if ".bus." in n}, key=len)
+            top = [p for p in prefixes if "." not in p]
+            pref = (top or prefixes)[:1]
+            cached = [n for n in names if pref and n.startswith(pref[0] + ".bus.")]
+        model._integrators[("bus_names",)] = cached
+    return list(cached)

@@ -85,7 +85,7 @@ def test_time_events_are_exact_whatever_the_form_of_the_condition():
     t_div = sorted({t for t, d in res.events if "n_div" in d})
     t_mul = sorted({t for t, d in res.events if "n_mul" in d})
     f = 3.0
-    assert len(t_div) == 6 and len(t_mul) == 6
+    assert len(t_div) == 5 and len(t_mul) == 5                  # k = 6 falls on t_end: the run ends before it
     for k, (a, b) in enumerate(zip(t_div, t_mul), start=1):
         assert a == k / f                                        # fl(k/f): the first float where it holds
         assert b * f >= k and np.nextafter(b, -np.inf) * f < k   # the first float where t*f >= k

@@ -40,8 +40,20 @@ Environment variables
     compiler command (may contain arguments).  If set but not found, code
     generation is disabled (useful to force the pure-CasADi path).
 ``VLVL_CFLAGS``
-    optimisation flags replacing the default ``-O2`` (``-shared -fPIC`` are
-    always added).
+    optimisation flags replacing the default ``-O1`` (``-shared -fPIC`` are
+    always added). ``-O1`` compiles the generated straight-line code about
+    1.5x faster than ``-O2`` at nearly the same speed of the result.
+
+Model DAE functions
+-------------------
+For the DAE function of a model (:meth:`vlvl.core.model.Model._dae_function`)
+only what IDAS calls is generated: the function itself and the ``daeF``/``jacF``
+factories (``derivatives=False``): the ``jac_``/``fwd1_``/``adj1_`` functions are
+about two thirds of the C source and are never called on that path. If the probe
+integrator does not accept the library, it is rebuilt with them.
+:func:`compile_in_background` starts the compiler as a separate process and
+returns at once, so that a first simulation runs on the CasADi virtual machine
+while the library is built; a library already in the cache is loaded at once.
 """
 
 from __future__ import annotations
@@ -60,11 +72,11 @@ from pathlib import Path
 import casadi as ca
 import numpy as np
 
-__all__ = ["CodegenWarning", "compiled", "compiler_available", "default_cache_dir", "find_compiler",
-           "generate_source", "reset_stats", "stats"]
+__all__ = ["BackgroundBuild", "CodegenWarning", "compile_in_background", "compiled", "compiler_available",
+           "default_cache_dir", "find_compiler", "generate_source", "reset_stats", "stats"]
 
 #: Optimisation flags used unless ``VLVL_CFLAGS`` is set.
-DEFAULT_OPT_FLAGS = ("-O2",)
+DEFAULT_OPT_FLAGS = ("-O1",)
 #: Flags always passed to build a loadable shared library.
 SHARED_FLAGS = ("-shared", "-fPIC")
 #: Wall-clock limit for one compiler invocation in seconds.
@@ -187,7 +199,7 @@ def _derivatives(fn: ca.Function) -> list[ca.Function]:
     return out
 
 
-def generate_source(fn: ca.Function, *, integrator_factories: bool = True) -> str:
+def generate_source(fn: ca.Function, *, integrator_factories: bool = True, derivatives: bool = True) -> str:
     """C source of ``fn``, its derivatives and (optionally) the IDAS factory functions.
 
     Parameters
@@ -198,6 +210,8 @@ def generate_source(fn: ca.Function, *, integrator_factories: bool = True) -> st
         Also emit the ``daeF``/``jacF`` functions requested by the IDAS
         interface when ``fn`` follows the DAE scheme ``(t, x, z, p, u) ->
         (ode, alg, ...)``.
+    derivatives : bool, optional
+        Also emit ``jac_``/``fwd1_``/``adj1_`` (external derivatives).
 
     Returns
     -------
@@ -206,8 +220,9 @@ def generate_source(fn: ca.Function, *, integrator_factories: bool = True) -> st
     """
     cg = ca.CodeGenerator(_CG_NAME, {"with_header": False})
     cg.add(fn)
-    for d in _derivatives(fn):
-        cg.add(d)
+    if derivatives or not (integrator_factories and _is_dae_scheme(fn)):
+        for d in _derivatives(fn):
+            cg.add(d)
     if integrator_factories and _is_dae_scheme(fn):
         for fname, s_in, s_out in _IDAS_FACTORIES:
             cg.add(fn.factory(fname, s_in, s_out))
@@ -268,7 +283,13 @@ def _integrator_accepts(ext: ca.Function) -> bool:
 
 
 # --------------------------------------------------------------------------- public
-def compiled(fn: ca.Function, *, cache_dir: str | os.PathLike | None = None) -> ca.Function:
+def _target(fn, source, cmd, directory):
+    digest = hashlib.sha256("\0".join([source, *cmd]).encode()).hexdigest()
+    return directory / f"{fn.name()}-{digest[:40]}{_LIB_SUFFIX}"
+
+
+def compiled(fn: ca.Function, *, cache_dir: str | os.PathLike | None = None,
+             derivatives: bool = True) -> ca.Function:
     """Native-code version of a CasADi function, including its derivatives.
 
     The C code of ``fn`` together with ``jac_<name>``, ``fwd1_<name>`` and
@@ -287,6 +308,10 @@ def compiled(fn: ca.Function, *, cache_dir: str | os.PathLike | None = None) -> 
     cache_dir : str or os.PathLike, optional
         Directory for the compiled libraries; defaults to
         :func:`default_cache_dir`.
+    derivatives : bool, optional
+        Export the external derivatives. For a DAE-scheme function with the
+        IDAS factories, ``False`` builds only what IDAS calls (retried with
+        derivatives if the probe integrator refuses the library).
 
     Returns
     -------
@@ -314,13 +339,13 @@ def compiled(fn: ca.Function, *, cache_dir: str | os.PathLike | None = None) -> 
     directory = Path(cache_dir).expanduser() if cache_dir is not None else default_cache_dir()
 
     use_factories = _is_dae_scheme(fn)
+    with_deriv = derivatives or not use_factories
     while True:
         try:
-            source = generate_source(fn, integrator_factories=use_factories)
+            source = generate_source(fn, integrator_factories=use_factories, derivatives=with_deriv)
         except Exception as exc:  # noqa: BLE001 - any CasADi failure means: no codegen
             return _fallback(fn, f"C code generation failed ({exc})")
-        digest = hashlib.sha256("\0".join([source, *cmd]).encode()).hexdigest()
-        target = directory / f"{fn.name()}-{digest[:40]}{_LIB_SUFFIX}"
+        target = _target(fn, source, cmd, directory)
         if target.exists():
             _STATS["cache_hits"] += 1
         else:
@@ -335,6 +360,9 @@ def compiled(fn: ca.Function, *, cache_dir: str | os.PathLike | None = None) -> 
         except RuntimeError as exc:
             return _fallback(fn, f"loading {target} failed ({exc})")
         if use_factories and not _integrator_accepts(ext):
+            if not with_deriv:
+                with_deriv = True      # maybe IDAS wants derivatives: full library first
+                continue
             use_factories = False  # CasADi asks IDAS factories with other signatures: plain library
             continue
         break
@@ -345,3 +373,114 @@ def compiled(fn: ca.Function, *, cache_dir: str | os.PathLike | None = None) -> 
     if not ok:
         return _fallback(fn, f"compiled function {target.name} does not reproduce '{fn.name()}'")
     return ext
+
+
+# --------------------------------------------------------------------------- background builds
+class BackgroundBuild:
+    """A library compiled by a separate compiler process (see :func:`compile_in_background`).
+
+    :meth:`poll` returns ``None`` while the compiler runs, then the external function (or the
+    original function, with a :class:`CodegenWarning`, if the build failed). :meth:`wait`
+    blocks. A build still running when the interpreter exits is waited for, so the library
+    lands in the cache for the next process.
+    """
+
+    def __init__(self, fn, source, cmd, target, derivatives):
+        self.fn, self.target, self.derivatives = fn, target, derivatives
+        self.result = None
+        target.parent.mkdir(parents=True, exist_ok=True)
+        self.tmpdir = tempfile.mkdtemp(prefix=".build-", dir=target.parent)
+        src = os.path.join(self.tmpdir, _CG_NAME + ".c")
+        self.lib = os.path.join(self.tmpdir, _CG_NAME + _LIB_SUFFIX)
+        with open(src, "w") as fh:
+            fh.write(source)
+        self.t0 = time.perf_counter()
+        self.proc = subprocess.Popen([*cmd, src, "-o", self.lib, "-lm"], stdout=subprocess.DEVNULL,
+                                     stderr=subprocess.PIPE, cwd=self.tmpdir)
+        _PENDING.append(self)
+
+    def _finish(self):
+        err = self.proc.stderr.read().decode(errors="replace") if self.proc.stderr else ""
+        if self.proc.stderr:
+            self.proc.stderr.close()
+        _STATS["compile_seconds"] += time.perf_counter() - self.t0
+        ok = self.proc.returncode == 0 and os.path.exists(self.lib)
+        if ok:
+            os.replace(self.lib, self.target)
+            _STATS["compiles"] += 1
+        shutil.rmtree(self.tmpdir, ignore_errors=True)
+        if self in _PENDING:
+            _PENDING.remove(self)
+        if not ok:
+            msg = err.strip().splitlines()[-5:]
+            self.result = _fallback(self.fn, f"compilation failed (status {self.proc.returncode}: "
+                                    + " | ".join(msg) + ")")
+        else:
+            # the library is in the cache now: load and check it as for a synchronous build
+            self.result = compiled(self.fn, cache_dir=self.target.parent, derivatives=self.derivatives)
+        return self.result
+
+    def poll(self):
+        if self.result is not None:
+            return self.result
+        if self.proc.poll() is None:
+            return None
+        return self._finish()
+
+    def wait(self, timeout: float | None = COMPILE_TIMEOUT):
+        if self.result is not None:
+            return self.result
+        try:
+            self.proc.wait(timeout=timeout)
+        except subprocess.TimeoutExpired:
+            self.proc.kill()
+            self.proc.wait()
+        return self._finish()
+
+
+_PENDING: list = []
+
+
+def _wait_pending():
+    for b in list(_PENDING):
+        try:
+            b.wait()
+        except Exception:  # noqa: BLE001 - never fail at interpreter exit
+            pass
+
+
+import atexit  # noqa: E402
+
+atexit.register(_wait_pending)
+
+
+def compile_in_background(fn: ca.Function, *, cache_dir: str | os.PathLike | None = None,
+                          derivatives: bool = False):
+    """Compiled ``fn`` if its library is cached, else a :class:`BackgroundBuild` already running.
+
+    Returns
+    -------
+    casadi.Function or BackgroundBuild
+        The external function (cache hit, loaded at once), ``fn`` itself with a
+        :class:`CodegenWarning` (no compiler, code generation failed), or the running build.
+    """
+    if fn.class_name() == "External":
+        return fn
+    cmd0 = find_compiler()
+    if cmd0 is None:
+        return compiled(fn, cache_dir=cache_dir, derivatives=derivatives)    # warns and falls back
+    cmd = [*cmd0, *_opt_flags(), *SHARED_FLAGS]
+    directory = Path(cache_dir).expanduser() if cache_dir is not None else default_cache_dir()
+    use_factories = _is_dae_scheme(fn)
+    try:
+        source = generate_source(fn, integrator_factories=use_factories,
+                                 derivatives=derivatives or not use_factories)
+    except Exception as exc:  # noqa: BLE001
+        return _fallback(fn, f"C code generation failed ({exc})")
+    target = _target(fn, source, cmd, directory)
+    if target.exists():
+        return compiled(fn, cache_dir=directory, derivatives=derivatives)
+    try:
+        return BackgroundBuild(fn, source, cmd, target, derivatives)
+    except OSError as exc:
+        return _fallback(fn, f"starting the compiler failed ({exc})")

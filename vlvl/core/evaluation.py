@@ -43,6 +43,7 @@ class Evaluator:
             if not fn.sparsity_in(k).is_dense():
                 raise ValueError(f"Evaluator: input {k} of {fn.name()} is not dense")
         self.buf, self._eval = fn.buffer()
+        self._set_arg = self.buf.set_arg
         self._args = [None] * n_in
         self.outs = []
         self._scatter = []
@@ -60,15 +61,16 @@ class Evaluator:
 
     def _bind(self, k, a):
         # CasADi stores a (rows, n) matrix column by column: that is the C order of its transpose
-        a = np.asarray(a, dtype=float)
-        if a.ndim == 2:
-            a = a.T
-        a = np.ascontiguousarray(a).ravel()
+        if not (type(a) is np.ndarray and a.ndim == 1 and a.dtype == np.float64 and a.flags.c_contiguous):
+            a = np.asarray(a, dtype=float)
+            if a.ndim == 2:
+                a = a.T
+            a = np.ascontiguousarray(a).ravel()
         if a.size != self.sizes_in[k]:
             raise ValueError(f"Evaluator({self.fn.name()}): input {k} has {a.size} values, "
                              f"expected {self.sizes_in[k]}")
         self._args[k] = a           # keep the memory alive during the call
-        self.buf.set_arg(k, memoryview(a))
+        self._set_arg(k, memoryview(a))
 
     def __call__(self, *args):
         """Evaluate; returns a list of dense arrays, ``(rows, n)`` for maps, ``(rows,)`` otherwise."""

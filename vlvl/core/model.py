@@ -374,11 +374,34 @@ class Model:
         dae = ca.Function("dae", [tau, x, z, pd, uu], [dt * xdot, res, ca.SX(0, 1), ca.SX(0, 1)],
                           ["t", "x", "z", "p", "u"], ["ode", "alg", "quad", "zero"])
         if self._codegen:
-            from .codegen import compiled
-            dae = compiled(dae)
+            from .codegen import compile_in_background, compiled
+            if self._codegen == "wait":
+                dae = compiled(dae, derivatives=False)
+            else:        # cached library at once; otherwise built while runs use the CasADi VM
+                built = compile_in_background(dae)
+                if isinstance(built, ca.Function):
+                    dae = built
+                else:
+                    self._pending_builds = {**getattr(self, "_pending_builds", {}), key: built}
         self.build_counts["dae_functions"] += 1
         self._integrators[key] = dae
         return dae
+
+    def refresh_codegen(self, wait: bool = False) -> int:
+        """Swap in the compiled DAE functions whose background build has finished (or wait for
+        them); integrators of the plain function are dropped. Returns the number still pending."""
+        pending = getattr(self, "_pending_builds", {})
+        for key, build in list(pending.items()):
+            fn = build.wait() if wait else build.poll()
+            if fn is None:
+                continue
+            del pending[key]
+            self._integrators[key] = fn
+            dummies = key[1]
+            for k in [k for k in self._integrators if isinstance(k, tuple) and len(k) == 3 and k[0] == dummies
+                      and isinstance(k[1], int)]:
+                del self._integrators[k]
+        return len(pending)
 
     def zsolver(self, dummies):
         """Newton solver for the algebraic unknowns given states (consistent re-initialization)."""

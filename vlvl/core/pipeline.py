@@ -64,10 +64,13 @@ def compile(component, *, name: str | None = None, codegen: bool = False) -> Mod
         The root of the model (an assembly or a vehicle).
     name : str, optional
         Model name (default: the root's class name).
-    codegen : bool
+    codegen : bool or "wait"
         Compile the DAE functions to C with the system compiler (cached on
         disk by content hash) for faster simulation. Falls back to the pure
-        CasADi path if no compiler is available.
+        CasADi path if no compiler is available. ``True``: a cached library is
+        loaded at once; otherwise the compiler runs in the background and runs
+        use the CasADi virtual machine until it is done (``model.refresh_codegen(wait=True)``
+        waits). ``"wait"``: compile before the first run.
     """
     timings = {}
     t_start = _time.perf_counter()

@@ -99,6 +99,32 @@ def model_time_text(text, grid):
     return re.sub(r"\bh = " + num + r"(?! s)", sub_h, text)
 
 
+def _residual_d_mask(model) -> np.ndarray:
+    """Discrete-vector entries (discrete variables, relations, when memories) the residual reads."""
+    mask = model._integrators.get(("residual_d_mask",))
+    if mask is None:
+        L = model.layout
+        mask = np.zeros(L.nd, dtype=bool)
+        if L.nd:
+            sp_ = ca.jacobian(model._res_expr, L.D).sparsity()
+            mask[np.unique(np.asarray(sp_.get_col(), dtype=np.int64))] = True
+        model._integrators[("residual_d_mask",)] = mask
+    return mask
+
+
+def _alg_jacobian(model, dummies, alg_idx) -> ca.Function:
+    """Residual Jacobian with respect to the algebraic unknowns of one state selection (cached)."""
+    key = ("alg_jacobian", dummies)
+    fn = model._integrators.get(key)
+    if fn is None:
+        L = model.layout
+        z = ca.vertcat(*[L.w[int(j)] for j in alg_idx])
+        fn = ca.Function("jacobian_z", [L.W, L.P, L.D, L.U, L.t], [ca.jacobian(model._res_expr, z)],
+                         ["w", "p", "d", "u", "t"], ["jac"])
+        model._integrators[key] = fn
+    return fn
+
+
 def _evaluators(model) -> EvaluatorCache:
     """Buffered evaluators of the model's functions (cached on the model, shared by its runs)."""
     ev = model._integrators.get(("evaluators",))
@@ -111,11 +137,6 @@ def _evaluators(model) -> EvaluatorCache:
                                     ["w", "p", "d", "u", "t"], ["g", "gdot"])
         model._integrators[("evaluators",)] = ev
     return ev
-
-
-def _diag(v):
-    import scipy.sparse as sp
-    return sp.diags(np.asarray(v, dtype=float))
 
 
 class _StderrCapture:
@@ -200,6 +221,8 @@ class Simulation:
         if not (np.isfinite(t_start) and np.isfinite(t_end)) or t_end <= t_start:
             raise VlvlError(f"simulate(): t_end ({t_end}) must be finite and greater than t_start ({t_start})")
         self.m = model
+        if getattr(model, "_pending_builds", None):
+            model.refresh_codegen()          # a background C build finished: use it from this run on
         self.t0, self.t1 = float(t_start), float(t_end)
         span = self.t1 - self.t0
         self.dt_out = float(dt_out) if dt_out else span / 500.0
@@ -411,9 +434,11 @@ class Simulation:
                 W, pts, complete = self._advance(t, w, d, plan)
                 hit, d = self._detect(t, w, d, pts, W)
                 if hit is None:
-                    self._record_chunk(pts, W, d, u, len(pts))
                     t, w = float(pts[-1]), W[:, -1].copy()
-                    if complete and plan.time_event is not None:
+                    at_event = complete and plan.time_event is not None and t < self.t1    # none at t_end
+                    # at a time event the event iteration records the left and right limits
+                    self._record_chunk(pts, W, d, u, len(pts) - 1 if at_event else len(pts))
+                    if at_event:
                         w, d = self._time_event(t, w, d, u, plan.time_event)
                         hit = True       # restart short, like after any event
                     elif complete and plan.input_break and t < self.t1:
@@ -918,8 +943,21 @@ class Simulation:
         """Re-solve the algebraic unknowns for the given states (after reinit or mode change).
 
         Damped Newton on the full residual with the states held, rows and columns equilibrated (a
-        diode bridge mixes 1e-6 ohm and 1e5 siemens). Falls back to CasADi's rootfinder.
+        diode bridge mixes 1e-6 ohm and 1e5 siemens). Falls back to CasADi's rootfinder. A call
+        on the point the previous call returned, with only discrete values changed that no
+        equation reads (counters, when-condition memories), returns it at once.
         """
+        used = _residual_d_mask(self.m)
+        key = (t, w.tobytes(), d[used].tobytes(), u.tobytes(), self.dummies)
+        last = getattr(self, "_last_consistent", None)
+        if last is not None and last[0] == key:
+            return last[1].copy()
+        w = self._consistent_solve(t, w, d, u)
+        self._last_consistent = ((t, w.tobytes(), d[used].tobytes(), u.tobytes(), self.dummies), w.copy())
+        return w
+
+    def _consistent_solve(self, t, w, d, u):
+        import scipy.sparse as sp
         import scipy.sparse.linalg as spla
         m = self.m
         states, algs = m._partition(self.dummies)
@@ -929,35 +967,44 @@ class Simulation:
         scale_z = np.array([abs(m.reduced.unknowns[j].nominal or 1.0) for j in algs])
         F = self._res(w, self.p, d, u, t)
         if not np.any(F):
-            return w          # already consistent to the last bit (a kink, a relation nothing uses)
+            return w          # already consistent to the last bit
+        alg_idx = np.asarray(algs)
+        jac_z = _alg_jacobian(m, self.dummies, alg_idx)
+        ev_jz = self.ev.get(jac_z)
         for it in range(50):
             if not np.all(np.isfinite(F)):
                 break
-            J = self._jac(w, d, u, t)[:, algs]
-            cs = np.maximum(scale_z, np.abs(w[algs]))
-            Jc = J @ _diag(cs)
-            rs = np.asarray(abs(Jc).max(axis=1).todense()).ravel()
+            J = ev_jz.sparse_first(w, self.p, d, u, np.array([t], dtype=float))   # columns: algebraics
+            cs = np.maximum(scale_z, np.abs(w[alg_idx]))
+            col_of = np.repeat(np.arange(J.shape[1]), np.diff(J.indptr))
+            data = J.data * cs[col_of]
+            rs = np.zeros(J.shape[0])
+            np.maximum.at(rs, J.indices, np.abs(data))
             rs = np.where(rs > 0, rs, 1.0)
-            if np.max(np.abs(F) / rs) < 1e-14:
+            err = np.max(np.abs(F) / rs)
+            if err < 1e-14:
                 return w
+            A = sp.csc_matrix((data * (1.0 / rs)[J.indices], J.indices, J.indptr), shape=J.shape)
             try:
-                step = spla.splu((_diag(1.0 / rs) @ Jc).tocsc()).solve(-F / rs) * cs
+                step = spla.splu(A).solve(-F / rs) * cs
             except RuntimeError:
                 break
             base = np.linalg.norm(F / rs)
             lam = 1.0
             for _ in range(20):
                 wt = w.copy()
-                wt[algs] += lam * step
+                wt[alg_idx] += lam * step
                 Ft = self._res(wt, self.p, d, u, t)
                 if np.all(np.isfinite(Ft)) and np.linalg.norm(Ft / rs) < (1 - 1e-4 * lam) * base + 1e-300:
                     break
                 lam *= 0.5
+                if lam < 1.0 and err < 1e-11:
+                    return w      # at the rounding floor: a full step does not reduce the residual
             else:
                 break
             w, F = wt, Ft
-            if np.max(np.abs(lam * step) / cs) < 1e-13:
-                return w
+            if np.max(np.abs(lam * step) / cs) < 1e-13 or (lam == 1.0 and np.max(np.abs(Ft) / rs) < 1e-14):
+                return w          # converged (a linear system: after the first full step)
         solver = m.zsolver(self.dummies)
         prm = np.concatenate([w[states], self.p, d, u, [t]])
         try:

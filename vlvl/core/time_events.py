@@ -42,6 +42,12 @@ class TimeRelations:
         self.affine = np.array([not ca.depends_on(slope[j], L.t) for j in range(self.n)], dtype=bool)
         self.on_inputs = np.array([bool(L.uin) and ca.depends_on(gt[j], L.U) for j in range(self.n)],
                                   dtype=bool)
+        jd = ca.jacobian(gt, L.D).sparsity() if L.nd else None
+        nv = len(L.dv)
+        rows_nz = np.asarray(jd.row(), dtype=np.int64) if jd is not None else np.zeros(0, np.int64)
+        cols_nz = np.asarray(jd.get_col(), dtype=np.int64) if jd is not None else np.zeros(0, np.int64)
+        self.d_deps = [np.union1d(cols_nz[rows_nz == j], [nv + int(self.rows[j])]).astype(np.int64)
+                       for j in range(self.n)]
         fn = ca.Function("time_indicators", [L.P, L.D, L.U, L.t], [gt, slope], ["p", "d", "u", "t"],
                          ["g", "dg"])
         self._ev = Evaluator(fn)
@@ -134,13 +140,12 @@ class TimeRelations:
         if not self.n or t_chunk_end <= t:
             return None
         best, crossed = None, {}
-        key_d = d.tobytes()
         for j, i in enumerate(self.rows):
             r = r_all[i]
             if self.on_inputs[j]:
                 tau = self._first(j, t, t_chunk_end, p, d, u, r)
             else:
-                key = (j, key_d)
+                key = (j, d[self.d_deps[j]].tobytes())     # the discrete values it reads, its own value
                 hit = self._cache.get(key)
                 if hit is None or hit[0] > t or (hit[1] is not None and hit[1] <= t):
                     hit = (t, self._first(j, t, t_run_end, p, d, u, r))

@@ -44,7 +44,7 @@ from vlvl.core import codegen as cg  # noqa: E402
 SCENARIO = "callisto-slosh"
 SOLVER_KEYS = ("steps", "residual_evaluations", "jacobian_evaluations", "integrator_calls", "events",
                "state_events", "time_events", "event_iterations", "state_reselections", "robust_calls",
-               "wall_time")
+               "option_fallbacks", "time_in_idas", "wall_time")
 
 
 def _fmt_time(x):
@@ -71,7 +71,7 @@ def run_one(codegen, t_end, dt_out, repeat, write_mcap):
     with warnings.catch_warnings(record=True) as wlist:
         warnings.simplefilter("always", cg.CodegenWarning)
         t0 = time.perf_counter()
-        model = vl.compile(comp, codegen=codegen)
+        model = vl.compile(comp, codegen="wait" if codegen else False)   # steady runs: the compiled library
         out["compile_wall"] = time.perf_counter() - t0
         out["timings"] = dict(model._timings)
         out["states"] = len(model.states())
@@ -94,6 +94,7 @@ def run_one(codegen, t_end, dt_out, repeat, write_mcap):
     out["steady_all"] = walls
     out["steady_sim"] = min(walls)
     out["rtf"] = t_end / out["steady_sim"]
+    out["wall_over_idas"] = walls[-1] / res.stats["time_in_idas"] if res.stats.get("time_in_idas") else None
     out["rows"] = len(res.t)
     out["solver"] = {k: res.stats.get(k) for k in SOLVER_KEYS}
     if write_mcap:
@@ -141,8 +142,10 @@ def report(runs, cmp):
     row("  cc compiles / cache hits", lambda o: f"{o['cc_compiles']}/{o['cc_cache_hits']}" if o["codegen"] else "-")
     row("steady simulate (min)", lambda o: _fmt_time(o["steady_sim"]))
     row("real-time factor", lambda o: f"{o['rtf']:.2f}")
+    row("wall / inside IDAS", lambda o: f"{o['wall_over_idas']:.2f}" if o.get("wall_over_idas") else "-")
     for k in SOLVER_KEYS:
-        row(f"  {k}", lambda o, k=k: (_fmt_time(o["solver"][k]) if k == "wall_time" else str(o["solver"][k])))
+        row(f"  {k}", lambda o, k=k: (_fmt_time(o["solver"][k]) if k in ("wall_time", "time_in_idas")
+                                      else str(o["solver"][k])))
     row("rows", lambda o: str(o["rows"]))
     if "mcap_write" in runs[cols[0]]:
         row("MCAP write", lambda o: _fmt_time(o.get("mcap_write")))

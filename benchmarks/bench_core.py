@@ -285,6 +285,25 @@ def environment():
 
 
 # --------------------------------------------------------------------------- main
+def events_table(repeat):
+    """Events per wall second: 1,000 sampling events, and a 10 kHz PWM buck leg (event_models.py)."""
+    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+    import event_models as em
+    print("\n== events per wall second (steady simulate, plain CasADi)")
+    print(f"  {'model':44s} {'events':>7s} {'time ev.':>8s} {'state ev.':>9s} {'wall':>9s} {'events/s':>9s} "
+          f"{'IDAS':>9s}")
+    out = {}
+    for key, label, fac, t_end, dt in (("sampled", "sampled lag, 1 kHz sampling, 1 s", em.SampledLag, 1.0, 0.01),
+                                       ("pwm", "PWM buck leg, 10 kHz, 10 ms", em.BuckLeg, 0.01, 1e-4)):
+        r = em.events_per_second(fac, t_end, dt, repeat=repeat)
+        r.pop("result")
+        out[key] = r
+        print(f"  {label:44s} {r['events']:>7d} {r['time_events']:>8d} {r['state_events']:>9d} "
+              f"{_fmt_time(r['wall']):>9s} {r['events_per_s']:>9.0f} {_fmt_time(r['time_in_idas']):>9s}")
+    print("  goal: >= 5,000 time events per wall second on a small switching circuit")
+    return out
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -292,7 +311,8 @@ def main(argv=None):
     ap.add_argument("--t-end", type=float, default=None,
                     help="simulated time for both models (default: chain 1 s, bouncing mass 3 s)")
     ap.add_argument("--repeat", type=int, default=3, help="steady-state simulate repeats (min is reported)")
-    ap.add_argument("--models", default="chain,bounce", help="comma list of chain, bounce")
+    ap.add_argument("--models", default="chain,bounce,events",
+                    help="comma list of chain, bounce, events (events per wall second: event_models.py)")
     ap.add_argument("--no-codegen", action="store_true", help="only the plain CasADi path")
     ap.add_argument("--warm-cache", action="store_true",
                     help="use the normal codegen cache ($VLVL_CACHE_DIR or ~/.cache/vlvl/codegen) instead "
@@ -334,6 +354,9 @@ def main(argv=None):
     vl.compile(chain.build(3)).simulate(t_end=0.01, dt_out=1e-3)
     try:
         for key in [k.strip() for k in args.models.split(",") if k.strip()]:
+            if key == "events":
+                report["models"]["events"] = events_table(args.repeat)
+                continue
             title, build, t_end, dt_out = specs[key]
             print(f"\n== {title}: t_end = {t_end:g} s, dt_out = {dt_out:g} s, repeat = {args.repeat}")
             got = measure(key, build, t_end, dt_out, (False, True) if with_cg else (False,), args.repeat)

@@ -158,3 +158,13 @@ def test_to_csv_writes_the_output_bus_by_default(tmp_path):
     full = res.to_csv(tmp_path / "more.csv", names=["x", "bus.x"])
     with open(full) as fh:
         assert next(csv.reader(fh)) == ["time", "x", "bus.x"]
+
+
+def test_result_with_lazy_columns_pickles_with_its_values():
+    import pickle
+    model = vl.compile(Integrator())
+    res = model.simulate(t_end=1.0, dt_out=0.1, inputs={"u": lambda t: 3.0 * t})
+    back = pickle.loads(pickle.dumps(res))
+    assert back.names() == res.names()
+    np.testing.assert_array_equal(back["y"], res["y"])
+    assert back["y"][-1] == pytest.approx(2 * 3.0 + 1.5, abs=1e-6)     # y = 2 u + x, x = 1.5 t^2

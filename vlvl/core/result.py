@@ -48,6 +48,14 @@ class Result:
             self._table = None
         return self._matrix
 
+    def __getstate__(self):
+        # a lazy table holds CasADi function buffers: pickle (process pools, dask) the plain matrix
+        state = dict(self.__dict__)
+        if state.get("_table") is not None:
+            state["_matrix"] = self._values
+            state["_table"] = None
+        return state
+
     def _column(self, k: int) -> np.ndarray:
         if self._matrix is None:
             return self._table.column(k)

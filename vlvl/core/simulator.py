@@ -433,6 +433,10 @@ class Simulation:
                 u = self.u_chunk
                 W, pts, complete = self._advance(t, w, d, plan)
                 hit, d = self._detect(t, w, d, pts, W)
+                # non-finite values stop the run, on the part of the chunk that is kept
+                self._check_finite(t, W[:, :len(pts) if hit is None else hit[0]], pts, d, u)
+                if hit is not None:
+                    self._check_finite(t, hit[2][:, None], np.array([hit[1]]), d, u)
                 if hit is None:
                     t, w = float(pts[-1]), W[:, -1].copy()
                     at_event = complete and plan.time_event is not None and t < self.t1    # none at t_end
@@ -529,7 +533,6 @@ class Simulation:
             pts, W = pts[:k_bad + 1], W[:, :k_bad + 1]
         plan.selection_ok = k_bad is None
         complete = ok_upto == n_try and k_bad is None
-        self._check_finite(t, W, pts, d, self.u_chunk)
         return W, pts, complete
 
     def _record_chunk(self, pts, W, d, u, upto):

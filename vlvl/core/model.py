@@ -313,6 +313,7 @@ class Model:
         # anything left symbolic that is not an argument is an internal error
         self.output_names = names
         self._output_index = {n: k for k, n in enumerate(names)}
+        self._out_expr = out      # per-name expressions: vlvl.core.recording plans cheap copies from them
         self.f_out = ca.Function("outputs", [L.W, L.P, L.D, L.U, L.t], [out], ["w", "p", "d", "u", "t"], ["y"])
 
     # ------------------------------------------------------------ evaluation helpers
@@ -405,11 +406,34 @@ class Model:
         dae = ca.Function("dae", [tau, x, z, pd, uu], [dt * xdot, res, ca.SX(0, 1), ca.SX(0, 1)],
                           ["t", "x", "z", "p", "u"], ["ode", "alg", "quad", "zero"])
         if self._codegen:
-            from .codegen import compiled
-            dae = compiled(dae)
+            from .codegen import compile_in_background, compiled
+            if self._codegen == "wait":
+                dae = compiled(dae, derivatives=False)
+            else:        # cached library at once; otherwise built while runs use the CasADi VM
+                built = compile_in_background(dae)
+                if isinstance(built, ca.Function):
+                    dae = built
+                else:
+                    self._pending_builds = {**getattr(self, "_pending_builds", {}), key: built}
         self.build_counts["dae_functions"] += 1
         self._integrators[key] = dae
         return dae
+
+    def refresh_codegen(self, wait: bool = False) -> int:
+        """Swap in the compiled DAE functions whose background build has finished (or wait for
+        them); integrators of the plain function are dropped. Returns the number still pending."""
+        pending = getattr(self, "_pending_builds", {})
+        for key, build in list(pending.items()):
+            fn = build.wait() if wait else build.poll()
+            if fn is None:
+                continue
+            del pending[key]
+            self._integrators[key] = fn
+            dummies = key[1]
+            for k in [k for k in self._integrators if isinstance(k, tuple) and len(k) == 3 and k[0] == dummies
+                      and isinstance(k[1], int)]:
+                del self._integrators[k]
+        return len(pending)
 
     def zsolver(self, dummies):
         """Newton solver for the algebraic unknowns given states (consistent re-initialization)."""
@@ -665,7 +689,7 @@ class Model:
     def simulate(self, t_end: float = 1.0, dt_out: float | None = None, *, inputs=None, params=None,
                  start=None, t_start: float = 0.0, rtol: float = 1e-8, atol: float = 1e-10,
                  progress: bool = False, max_events: int = 100000, event_rows: bool = True,
-                 detect_dt: float | None = None, chunk: int = 256):
+                 detect_dt: float | None = None, chunk: int = 256, strict_inputs: bool = False):
         """Simulate from ``t_start`` to ``t_end``; returns a :class:`~vlvl.core.result.Result`.
 
         Parameters
@@ -674,7 +698,13 @@ class Model:
             End time and output grid step (s). Events are located exactly in
             between and recorded as extra rows (left and right limits).
         inputs : dict
-            Top-level input name -> constant, callable of t, or ``(t, values)`` table.
+            Top-level input name -> constant, callable of t, or ``(t, values)`` table. Inputs not
+            given take their declared default (0, false); ``res.metadata["defaulted_inputs"]``
+            lists them. Breakpoints of a Real table are linear kinks: they end an integration
+            chunk but are not events (steps, i.e. repeated times, and Boolean switches are).
+        strict_inputs : bool
+            Require every top-level input to be given (an :class:`~vlvl.core.inputs.InputError`
+            names the missing one).
         params, start : dict
             Overrides by dotted path of parameter defaults and start values.
         rtol, atol : float
@@ -688,7 +718,7 @@ class Model:
                                  start=start, inputs=inputs)
         sim = Simulation(self, t_start=t_start, t_end=t_end, dt_out=dt_out, inputs=inputs, params=params,
                          start=start, rtol=rtol, atol=atol, progress=progress, max_events=max_events,
-                         event_rows=event_rows, detect_dt=detect_dt, chunk=chunk)
+                         event_rows=event_rows, detect_dt=detect_dt, chunk=chunk, strict_inputs=strict_inputs)
         return sim.run()
 
     # ------------------------------------------------------------ trim and linearization

@@ -1,8 +1,10 @@
 """Output buses (paper package #5): the typed vehicle bus and the components that fill it."""
-from .vehicle_bus import (KINEMATICS_SIGNALS, MASS_SIGNALS, ContactBus, Group, KinematicsBus, LegsBus,
-                          MassPropertiesAggregator, MassPropertiesBus, TanksBus, TvcBus, VehicleBus,
-                          VehicleStateSensor, euler321, inertia_matrix, inertia_vector)
+from .mass_properties import (MASS_SIGNALS, MassPart, MassPropertiesAggregator, collect_mass_parts,
+                              inertia_matrix, inertia_vector, point_inertia)
+from .vehicle_bus import (KINEMATICS_SIGNALS, ContactBus, Group, KinematicsBus, LegsBus, MassPropertiesBus,
+                          TanksBus, TvcBus, VehicleBus, VehicleStateSensor, euler321)
 
-__all__ = ["KINEMATICS_SIGNALS", "MASS_SIGNALS", "ContactBus", "Group", "KinematicsBus", "LegsBus",
+__all__ = ["KINEMATICS_SIGNALS", "MASS_SIGNALS", "ContactBus", "Group", "KinematicsBus", "LegsBus", "MassPart",
            "MassPropertiesAggregator", "MassPropertiesBus", "TanksBus", "TvcBus", "VehicleBus",
-           "VehicleStateSensor", "euler321", "inertia_matrix", "inertia_vector"]
+           "VehicleStateSensor", "collect_mass_parts", "euler321", "inertia_matrix", "inertia_vector",
+           "point_inertia"]

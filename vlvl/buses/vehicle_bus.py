@@ -32,7 +32,8 @@ later subsystems extend the bus without rewiring):
     ``Q`` [1], ``euler`` [rad] (psi, theta, phi), ``w`` [rad/s], ``z`` [rad/s2].
 ``mass`` (:class:`MassPropertiesBus`)
     ``m`` [kg] total mass, ``r_CM`` [m] centre of mass in F_S, ``I`` [kg.m2] inertia about the
-    total centre of mass resolved in F_S, ``{I_11, I_22, I_33, I_21, I_31, I_32}``.
+    total centre of mass resolved in F_S, ``{I_11, I_22, I_33, I_21, I_31, I_32}``: the sum of every
+    part the subsystems report (``mass_parts()``, see :mod:`vlvl.buses.mass_properties`).
 ``tanks`` (:class:`TanksBus`)
     the tanks assembly's bus joined in (fill levels, pendulum angles about ``x_S``/``y_S``, slosh
     loads, per tank; ``vlvl/tanks/interfaces.py``); recorded as ``tanksAssembly.bus.<name>`` (and
@@ -48,6 +49,7 @@ from ..core import Bus, Component, Parameter, Port, RealInput, RealOutput, SubBu
 from ..core import Outer
 from ..multibody.frames import Frame_a, to_Q_smooth
 from ..multibody.world import World
+from .mass_properties import MASS_SIGNALS, MassPropertiesAggregator, inertia_matrix, inertia_vector  # noqa: F401
 
 
 class Group(SubBus):
@@ -112,14 +114,6 @@ KINEMATICS_SIGNALS = {
     "w": ((3,), "rad/s", "Absolute angular velocity of F_S, resolved in F_S"),
     "z": ((3,), "rad/s2", "Absolute angular acceleration of F_S, resolved in F_S"),
 }
-#: signals of the mass group
-MASS_SIGNALS = {
-    "m": ((), "kg", "Total mass"),
-    "r_CM": ((3,), "m", "Total centre of mass, resolved in F_S"),
-    "I": ((6,), "kg.m2", "Inertia about the total CoM, resolved in F_S: I_11, I_22, I_33, I_21, I_31, I_32"),
-}
-
-
 def euler321(R):
     """Euler angles 3-2-1 ``{psi, theta, phi}`` of a world-to-body matrix ``R = R_x(phi) R_y(theta) R_z(psi)``
     (SX or numpy)."""
@@ -132,16 +126,6 @@ def euler321(R):
     R = np.asarray(R, float)
     return np.array([np.arctan2(R[0, 1], R[0, 0]), np.arctan2(-R[0, 2], np.hypot(R[0, 0], R[0, 1])),
                      np.arctan2(R[1, 2], R[2, 2])])
-
-
-def inertia_matrix(i):
-    """3x3 matrix from ``{I_11, I_22, I_33, I_21, I_31, I_32}``."""
-    return ca.vertcat(ca.horzcat(i[0], i[3], i[4]), ca.horzcat(i[3], i[1], i[5]), ca.horzcat(i[4], i[5], i[2]))
-
-
-def inertia_vector(M):
-    """``{I_11, I_22, I_33, I_21, I_31, I_32}`` of a symmetric 3x3 matrix."""
-    return ca.vertcat(M[0, 0], M[1, 1], M[2, 2], M[1, 0], M[2, 0], M[2, 1])
 
 
 class VehicleStateSensor(Component):
@@ -189,54 +173,3 @@ class VehicleStateSensor(Component):
         self.eq(self.euler, euler321(R))
         self.eq(self.w, f.w)
         self.eq(self.z, f.z)
-
-
-class MassPropertiesAggregator(Component):
-    """Total mass, centre of mass and inertia of ``nParts`` rigid contributions (all in F_S).
-
-    ``I = sum_k [I_k + m_k (|d_k|^2 E - d_k d_k')]`` with ``d_k = r_CM_k - r_CM`` (parallel axes).
-    A part of zero total mass is not allowed (the CoM would be undefined).
-
-    Ports
-    -----
-    m_<k>, r_CM_<k>, I_<k> : RealInput, k = 1..nParts
-        Mass [kg], centre of mass [m, F_S] and inertia about its own CoM [kg.m2, F_S, 6] of part k.
-    m, r_CM, I : RealOutput
-        :meth:`connect_to` connects them to ``bus.mass.m``, ``bus.mass.r_CM``, ``bus.mass.I``.
-    """
-
-    nParts = Parameter(1, structural=True, description="Number of mass contributions")  # noqa: N815
-    m = RealOutput(unit="kg", description=MASS_SIGNALS["m"][2])
-    r_CM = RealOutput(shape=(3,), unit="m", description=MASS_SIGNALS["r_CM"][2])
-    I = RealOutput(shape=(6,), unit="kg.m2", description=MASS_SIGNALS["I"][2])  # noqa: E741
-
-    def __init__(self, **kw):
-        super().__init__(**kw)
-        for k in range(1, int(self.nParts) + 1):
-            setattr(self, f"m_{k}", RealInput(unit="kg", description=f"Mass of part {k}"))
-            setattr(self, f"r_CM_{k}", RealInput(shape=(3,), unit="m", description=f"CoM of part {k} in F_S"))
-            setattr(self, f"I_{k}", RealInput(shape=(6,), unit="kg.m2",
-                                              description=f"Inertia of part {k} about its CoM, F_S"))
-
-    def connect_to(self, owner: Component, bus: "VehicleBus"):
-        """Connect ``m``, ``r_CM``, ``I`` to ``bus.mass.<name>`` (``owner`` holds both)."""
-        for name in MASS_SIGNALS:
-            owner.connect(getattr(self, name), getattr(bus.mass, name))
-
-    def equations(self):
-        n = int(self.nParts)
-        ms = [getattr(self, f"m_{k}") for k in range(1, n + 1)]
-        rs = [getattr(self, f"r_CM_{k}") for k in range(1, n + 1)]
-        Is = [getattr(self, f"I_{k}") for k in range(1, n + 1)]
-        mt = sum(ms[1:], ms[0])
-        first = sum((mk * rk for mk, rk in zip(ms[1:], rs[1:])), ms[0] * rs[0])
-        r = self.r_CM
-        E = ca.SX.eye(3)
-        It = ca.SX.zeros(3, 3)
-        for mk, rk, ik in zip(ms, rs, Is):
-            d = rk - r
-            It = It + inertia_matrix(ik) + mk * (ca.dot(d, d) * E - d @ d.T)
-        self.eq(self.m, mt)
-        # multiplied form: no division by an unknown (a zero guess of m would give NaN)
-        self.eq(mt * r, first, "centre of mass")
-        self.eq(self.I, inertia_vector(It))

@@ -89,8 +89,9 @@ class TanksAssembly(TanksAssemblyContract):
         With ``massFlow="thrust"``: engine thrust, flow ``|thrust| / (Isp g0)`` split by ``mixtureRatio``.
     bus : Bus
         Totals ``m_liq_total``, ``r_CM_liq``, ``f_liq``, ``t_liq``, ``f_slosh``, ``t_slosh`` and per tank
-        ``m_liq``, ``fill``, ``fillFraction`` (nTanks), ``theta1..3``, ``theta1_norm..3`` (nTanks x 2);
-        the same names as RealOutputs of the assembly.
+        ``m_liq``, ``fill``, ``fillFraction`` (nTanks), ``I_liq`` (nTanks x 6, each tank's liquid about
+        its own CoM), ``theta1..3``, ``theta1_norm..3`` (nTanks x 2); the same names as RealOutputs of
+        the assembly.
     Parameters
     ----------
     tanks : list of Tank
@@ -145,10 +146,14 @@ class TanksAssembly(TanksAssemblyContract):
         for name, (unit, shape) in ASSEMBLY_TOTAL_SIGNALS.items():
             setattr(self, name, RealOutput(shape=shape, unit=unit, description=f"{name} (all tanks)"))
         for name, unit in ASSEMBLY_TANK_SIGNALS.items():
-            shape = (K, 2) if name.startswith("theta") else (K,)
+            shape = (K, 2) if name.startswith("theta") else (K, 6) if name == "I_liq" else (K,)
             setattr(self, name, RealOutput(shape=shape, unit=unit, description=f"{name} per tank"))
         for name in list(ASSEMBLY_TOTAL_SIGNALS) + list(ASSEMBLY_TANK_SIGNALS):
             self.connect(getattr(self, name), getattr(self.bus, name))
+
+    def mass_parts(self) -> list:
+        """One mass part per tank: its liquid (``tank[k].m_liq``, ``r_CM_liq``, ``I_liq``)."""
+        return [p for t in self.tank for p in t.mass_parts()]
 
     def equations(self):
         tanks = list(self.tank)
@@ -159,6 +164,7 @@ class TanksAssembly(TanksAssemblyContract):
             self.eq(getattr(self, name), sum((getattr(t, name) for t in tanks), ca.SX.zeros(3)))
         for name in ("m_liq", "fill", "fillFraction"):
             self.eq(getattr(self, name), ca.vertcat(*[getattr(t, name) for t in tanks]))
+        self.eq(self.I_liq, ca.horzcat(*[t.I_liq for t in tanks]).T)
         for i in (1, 2, 3):
             for suffix in ("", "_norm"):
                 name = f"theta{i}{suffix}"

@@ -52,6 +52,9 @@ Per-tank bus signals (only when ``nTanks >= 1``), row ``k`` is ``tank[k+1]``:
 ``m_liq``              kg (nTanks)         liquid mass
 ``fill``               m (nTanks)          fill height above the tank bottom
 ``fillFraction``       1 (nTanks)          ``m_liq`` over the largest tabulated liquid mass
+``I_liq``              kg.m2 (nTanks, 6)   inertia of the tank's liquid (rigid part and pendulum masses)
+                                           about its own centre of mass, resolved in ``frame_a``,
+                                           ``{I_11, I_22, I_33, I_21, I_31, I_32}``
 ``theta1..theta3``     rad (nTanks, 2)     pendulum angles of mode i about the tank's two lateral
                                            axes (universal joint angles ``phi_a``, ``phi_b``; for
                                            the default tank axis ``n_axis = z``: about x and y of
@@ -66,7 +69,13 @@ Contract of one tank
 ``suppressSloshing`` (BooleanInput), ``bus``; parameters ``r_tank`` (m, 3) and ``nSloshModes``
 (structural, 0..3). Its bus carries the single-tank versions of the signals above: ``m_liq``,
 ``fill``, ``fillFraction``, ``theta1..3`` and ``theta1_norm..3`` (shape 2 each), ``r_CM_liq``
-(relative to the tank's ``frame_a``), ``f_liq``, ``t_liq``, ``f_slosh``, ``t_slosh``.
+(relative to the tank's ``frame_a``), ``I_liq`` (6), ``f_liq``, ``t_liq``, ``f_slosh``, ``t_slosh``.
+
+Mass properties
+---------------
+Every tanks variant reports its liquid to the vehicle's ``bus.mass`` with ``mass_parts()`` (the
+protocol of :mod:`vlvl.buses.mass_properties`): :class:`~vlvl.tanks.TanksAssembly` one part per tank
+(``m_liq``, ``r_CM_liq``, ``I_liq`` of ``tank[k]``), :class:`NoTanks` none.
 """
 from __future__ import annotations
 
@@ -79,11 +88,11 @@ from ..multibody.frames import Frame_a
 ASSEMBLY_TOTAL_SIGNALS = {"m_liq_total": ("kg", ()), "r_CM_liq": ("m", (3,)), "f_liq": ("N", (3,)),
                           "t_liq": ("N.m", (3,)), "f_slosh": ("N", (3,)), "t_slosh": ("N.m", (3,))}
 #: Per-tank bus signals of an assembly with nTanks >= 1 (name -> unit; shape (nTanks,) or (nTanks, 2)).
-ASSEMBLY_TANK_SIGNALS = {"m_liq": "kg", "fill": "m", "fillFraction": "1",
+ASSEMBLY_TANK_SIGNALS = {"m_liq": "kg", "fill": "m", "fillFraction": "1", "I_liq": "kg.m2",
                          **{f"theta{i}": "rad" for i in (1, 2, 3)},
                          **{f"theta{i}_norm": "1" for i in (1, 2, 3)}}
 #: Bus signals of one tank (name -> unit).
-TANK_SIGNALS = {"m_liq": "kg", "fill": "m", "fillFraction": "1", "r_CM_liq": "m", "f_liq": "N",
+TANK_SIGNALS = {"m_liq": "kg", "fill": "m", "fillFraction": "1", "r_CM_liq": "m", "I_liq": "kg.m2", "f_liq": "N",
                 "t_liq": "N.m", "f_slosh": "N", "t_slosh": "N.m",
                 **{f"theta{i}": "rad" for i in (1, 2, 3)}, **{f"theta{i}_norm": "1" for i in (1, 2, 3)}}
 
@@ -146,6 +155,13 @@ class TanksAssemblyContract(Component):
     bus = Port(Bus, "Tanks assembly outputs")
     nTanks = Parameter(0, structural=True, description="Number of tanks")  # noqa: N815
 
+    def mass_parts(self) -> list:
+        """The liquid parts of this assembly (:mod:`vlvl.buses.mass_properties`); every variant must say."""
+        from ..core.errors import ModelDefinitionError
+        raise ModelDefinitionError(f"{self._path_or_class()} ({type(self).__name__}) must implement mass_parts(): "
+                                   f"the list of its liquid mass parts for the vehicle's bus.mass "
+                                   f"(see vlvl.buses.mass_properties)")
+
 
 class NoTanks(TanksAssemblyContract):
     """The none variant: no liquid, no loads on the structure; bus totals are zero.
@@ -179,6 +195,10 @@ class NoTanks(TanksAssemblyContract):
         super().__init__(**kw)
         for name in ASSEMBLY_TOTAL_SIGNALS:
             self.connect(getattr(self, name), getattr(self.bus, name))
+
+    def mass_parts(self) -> list:
+        """No liquid: no mass parts."""
+        return []
 
     def equations(self):
         Z = ca.SX.zeros(3)

@@ -24,6 +24,7 @@ from __future__ import annotations
 import casadi as ca
 import numpy as np
 
+from ..buses.mass_properties import MassPart, inertia_matrix, inertia_vector, point_inertia
 from ..core import Boolean, Component, Parameter, RealInput, RealOutput, Start, Variable
 from ..core.errors import ParameterError
 from ..multibody import CustomBody, FixedTranslation
@@ -251,6 +252,10 @@ class Tank(TankContract):
         Pendulum angles about e1, e2 (zero for absent modes); theta{i}_norm = theta{i} / theta_max.
     r_CM_liq : RealOutput (m, 3)
         Centre of mass of all the liquid (pendulum masses where they are) relative to frame_a.
+    I_liq : RealOutput (kg.m2, 6)
+        Inertia of all the liquid about ``r_CM_liq``, resolved in frame_a: the rigid part's tabulated
+        ``I0`` about its own CoM plus the parallel-axis terms of the rigid mass ``m0`` and of every
+        pendulum mass where it is (what the multibody model carries), ``{I_11, I_22, I_33, I_21, I_31, I_32}``.
     f_liq, t_liq : RealOutput (N, N.m; 3)
         Load of all the liquid on the structure at frame_a (torque about its origin), in frame_a.
     f_slosh, t_slosh : RealOutput (N, N.m; 3)
@@ -294,6 +299,8 @@ class Tank(TankContract):
     theta2_norm = RealOutput(shape=(2,), unit="1", description="theta2 / theta_max")
     theta3_norm = RealOutput(shape=(2,), unit="1", description="theta3 / theta_max")
     r_CM_liq = RealOutput(shape=(3,), unit="m", description="Liquid centre of mass relative to frame_a, in frame_a")
+    I_liq = RealOutput(shape=(6,), unit="kg.m2", description="Liquid inertia about its own CoM, in frame_a "
+                                                             "(I_11, I_22, I_33, I_21, I_31, I_32)")
     f_liq = RealOutput(shape=(3,), unit="N", description="Liquid force on the structure at frame_a, in frame_a")
     t_liq = RealOutput(shape=(3,), unit="N.m", description="Liquid torque on the structure about frame_a")
     f_slosh = RealOutput(shape=(3,), unit="N", description="Pendulum hinge force on the structure, in frame_a")
@@ -338,9 +345,13 @@ class Tank(TankContract):
                 base, _, d = name.partition("_")
                 self.connect(getattr(self.tables, f"{base}{i}" + (f"_{d}" if d else "")), getattr(p, name))
             self.connect(self.suppressSloshing, p.suppressSloshing)
-        for name in ("m_liq", "fill", "fillFraction", "r_CM_liq", "f_liq", "t_liq", "f_slosh", "t_slosh",
+        for name in ("m_liq", "fill", "fillFraction", "r_CM_liq", "I_liq", "f_liq", "t_liq", "f_slosh", "t_slosh",
                      "theta1", "theta2", "theta3", "theta1_norm", "theta2_norm", "theta3_norm"):
             self.connect(getattr(self, name), getattr(self.bus, name))
+
+    def mass_parts(self) -> list:
+        """This tank's liquid as one mass part (:mod:`vlvl.buses.mass_properties`)."""
+        return [MassPart(self.path or "tank", self.m_liq, self.r_CM_liq, self.I_liq)]
 
     @property
     def pendula(self) -> list:
@@ -387,6 +398,11 @@ class Tank(TankContract):
             f_s = f_s + p.f_slosh
             t_s = t_s + p.t_slosh + ca.cross(r, p.f_slosh)
         self.eq(self.r_CM_liq, first / tb.m_liq)
+        rc = self.r_CM_liq
+        I_liq = inertia_matrix(tb.I0) + point_inertia(tb.m0, r + n * tb.h0 - rc)
+        for p in self.pendula:
+            I_liq = I_liq + point_inertia(p.m, r + p.r_m - rc)
+        self.eq(self.I_liq, inertia_vector(I_liq), "liquid inertia about its own CoM")
         self.eq(self.f_slosh, f_s)
         self.eq(self.t_slosh, t_s)
         self.eq(self.f_liq, -self.frame_a.f)

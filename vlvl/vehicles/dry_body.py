@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import casadi as ca
 
+from ..buses.mass_properties import MassPart
 from ..core import Component, Parameter, Port, RealOutput
 from ..multibody import Body
 from ..multibody.frames import Frame_a
@@ -52,6 +53,10 @@ class DryBody(Component):
         self.body = Body(m=self.m, r_CM=self.r_CM, I_11=self.I_11, I_22=self.I_22, I_33=self.I_33,
                          I_21=self.I_21, I_31=self.I_31, I_32=self.I_32)
         self.connect(self.frame_a, self.body.frame_a)
+
+    def mass_parts(self) -> list:
+        """The dry structure as one mass part (:mod:`vlvl.buses.mass_properties`)."""
+        return [MassPart(self.path or "dryBody", self.mass, self.centreOfMass, self.inertia)]
 
     def equations(self):
         self.eq(self.mass, self.m)

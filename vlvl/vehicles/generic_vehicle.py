@@ -11,9 +11,9 @@ from __future__ import annotations
 import casadi as ca
 
 from ..blocks.sources import BooleanConstant
-from ..buses import MassPropertiesAggregator, VehicleBus, VehicleStateSensor
+from ..buses import MassPropertiesAggregator, VehicleBus, VehicleStateSensor, collect_mass_parts
 from ..core import BooleanInput, Component, Parameter, Port, RealInput, RealOutput, Slot
-from ..multibody import Body, FixedTranslation, VectorConstant, World
+from ..multibody import Body, FixedTranslation, World
 from ..multibody.frames import Frame_b
 from ..tanks.interfaces import NoTanks, TanksAssemblyContract
 from .dry_body import DryBody
@@ -124,8 +124,9 @@ class GenericVehicle(Component):
 
     Output bus
     ----------
-    ``bus.kinematics.*``, ``bus.mass.*`` (dry + liquid; the liquid is counted as a point mass at its
-    centre of mass because the tanks bus carries no liquid inertia), ``bus.tanks.*`` (the tanks
+    ``bus.kinematics.*``, ``bus.mass.*`` (the sum of every mass part: the dry body, each tank's liquid
+    with its own inertia about its own CoM, and whatever the legs/TVC/contact variants report;
+    component ``massProperties``, :mod:`vlvl.buses.mass_properties`), ``bus.tanks.*`` (the tanks
     assembly's bus), ``bus.tvc.*``, ``bus.legs.*``, ``bus.contact.*``. Signals written by a subsystem
     into its own bus are recorded under the subsystem's name (``tanksAssembly.bus.theta1_norm[2,1]``);
     scalar ones also as ``bus.tanks.<name>`` (the core records no vehicle-bus alias for vector
@@ -176,8 +177,6 @@ class GenericVehicle(Component):
         self.rcsMount = FixedTranslation(r=self.r_rcs)
         self.rcs = FrameForce(withTorque=True)
         self.states = VehicleStateSensor(quaternionFromFrame=False)
-        self.massProperties = MassPropertiesAggregator(nParts=2)
-        self.liquidInertia = VectorConstant(k=[0.0] * 6)
 
         F_S = self.body.frame_a
         self.connect(F_S, self.dryBody.frame_a, self.tanksAssembly.frame_a, self.legsAssembly.frame_struct,
@@ -206,18 +205,26 @@ class GenericVehicle(Component):
         self.connect_tank_flows()
         # output bus
         self.states.connect_to(self, self.bus)
-        self.massProperties.connect_to(self, self.bus)
         self.connect(self.tanksAssembly.bus, self.bus.tanks)
         self.connect(self.tvc.bus, self.bus.tvc)
         self.connect(self.legsAssembly.bus, self.bus.legs)
         self.connect(self.contact.bus, self.bus.contact)
-        mp = self.massProperties
-        self.connect(self.dryBody.mass, mp.m_1)
-        self.connect(self.dryBody.centreOfMass, mp.r_CM_1)
-        self.connect(self.dryBody.inertia, mp.I_1)
-        self.connect(self.tanksAssembly.bus.m_liq_total, mp.m_2)
-        self.connect(self.tanksAssembly.bus.r_CM_liq, mp.r_CM_2)
-        self.connect(self.liquidInertia.y, mp.I_2)
+        self.connect_mass_properties()
+
+    def mass_parts(self) -> list:
+        """Every mass part of the vehicle: those reported by its direct sub-components (``dryBody`` and
+        every slot, through their ``mass_parts()``; :mod:`vlvl.buses.mass_properties`). A vehicle that
+        adds a massive sub-component of its own gives it a ``mass_parts()`` method (or extends this one)."""
+        return collect_mass_parts(c for name, c in self._children.items() if name != "massProperties")
+
+    def connect_mass_properties(self):
+        """``massProperties``: one :class:`~vlvl.buses.MassPropertiesAggregator` input per part of
+        :meth:`mass_parts`, its outputs on ``bus.mass``."""
+        parts = self.mass_parts()
+        self.massProperties = MassPropertiesAggregator(nParts=len(parts), partNames=tuple(p.label for p in parts))
+        for k, part in enumerate(parts, 1):
+            self.massProperties.connect_part(self, k, part)
+        self.massProperties.connect_to(self, self.bus)
 
     def connect_tank_flows(self):
         """Feed the tanks assembly's mass-flow port: ``thrust`` (``massFlow="thrust"``) gets the thrust

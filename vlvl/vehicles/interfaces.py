@@ -19,16 +19,41 @@ contract           ports                                                        
 
 A later implementation (``TvcSystemV1``, ``LegsAssembly``, ``GroundForce``) extends the contract,
 keeps these ports and may add its own; the slot check rejects a variant that misses one.
+
+Mass properties: every variant says what it adds to the vehicle's ``bus.mass`` by overriding
+``mass_parts()`` (a list of :class:`~vlvl.buses.MassPart` ``(label, m, r_CM, I)`` made of its own
+output ports, in F_S; protocol in :mod:`vlvl.buses.mass_properties`). The contracts raise a clear
+error when an implementation does not; the ``No...`` variants return ``[]``; a massless variant
+returns ``[]`` too.
 """
 from __future__ import annotations
 
 import casadi as ca
 
 from ..core import BooleanInput, Bus, Component, Port, RealInput
+from ..core.errors import ModelDefinitionError
 from ..multibody.frames import Frame_a, Frame_b, propagate, set_kinematics, transmit_forces
 
 
-class TvcContract(Component):
+class MassContributor:
+    """Mixin of the subsystem contracts: ``mass_parts()`` must be overridden by every variant."""
+
+    def mass_parts(self) -> list:
+        """The mass parts this subsystem adds to ``bus.mass`` (see :mod:`vlvl.buses.mass_properties`)."""
+        raise ModelDefinitionError(f"{self._path_or_class()} ({type(self).__name__}) must implement mass_parts(): "
+                                   f"the list of MassPart (label, m, r_CM, I) it adds to the vehicle's bus.mass, "
+                                   f"[] if massless (see vlvl.buses.mass_properties)")
+
+
+class NoMass:
+    """Mixin of the none variants: no mass parts."""
+
+    def mass_parts(self) -> list:
+        """Nothing: the none variant carries no mass."""
+        return []
+
+
+class TvcContract(MassContributor, Component):
     """Contract of the thrust vector control system (paper §5).
 
     Ports
@@ -53,7 +78,7 @@ class TvcContract(Component):
     bus = Port(Bus, "TVC signals")
 
 
-class NoTvc(TvcContract):
+class NoTvc(NoMass, TvcContract):
     """The none variant: the engine is rigidly fixed, ``frame_engine`` coincides with ``frame_mount``;
     ``beta1``/``beta2`` are ignored; no bus signals."""
 
@@ -66,7 +91,7 @@ class NoTvc(TvcContract):
         transmit_forces(self, self.frame_mount, self.frame_engine, Z, I3)
 
 
-class LegsContract(Component):
+class LegsContract(MassContributor, Component):
     """Contract of the landing legs assembly (paper §6).
 
     Ports
@@ -85,7 +110,7 @@ class LegsContract(Component):
     bus = Port(Bus, "Legs signals")
 
 
-class NoLegs(LegsContract):
+class NoLegs(NoMass, LegsContract):
     """The none variant: no legs, nothing transmitted to the structure; ``deployCmd`` is ignored."""
 
     partial = False
@@ -95,7 +120,7 @@ class NoLegs(LegsContract):
         self.eq(self.frame_struct.t, ca.SX.zeros(3))
 
 
-class ContactContract(Component):
+class ContactContract(MassContributor, Component):
     """Contract of the ground contact (paper §7).
 
     Ports
@@ -116,7 +141,7 @@ class ContactContract(Component):
     bus = Port(Bus, "Contact signals")
 
 
-class NoContact(ContactContract):
+class NoContact(NoMass, ContactContract):
     """The none variant: no ground contact (free flight), nothing transmitted."""
 
     partial = False

@@ -3,9 +3,14 @@
 ::
 
     vlvl scenarios                          list the named scenarios
+    vlvl models                             list the named models
     vlvl run SCENARIO [--out DIR] [--t-end S] [--dt S] [--set PATH=VALUE ...] [--no-plots]
     vlvl info MODEL                         model summary: states, events, parameters, inputs, outputs
-    vlvl export-fmu MODEL OUT.fmu [--fmi 2.0|3.0] [--kind cs|me]
+    vlvl export-fmu MODEL OUT.fmu [--kind cs|me|both] [--stop-time S] [--tolerance TOL] [--step-size S]
+                                  [--output PATTERN ...] [--parameter-input PATTERN ...]
+
+SCENARIO and MODEL are registered names (built-ins, providers, installed packages' entry points
+``vlvl.scenarios`` / ``vlvl.models``) or a user's own ``path/to/file.py:Name``.
 
 Exit codes: 0 success, 1 a modelling or simulation error (one-line message on
 stderr; a failed run still writes its partial CSV and MCAP), 2 a usage error
@@ -140,18 +145,30 @@ def write_plots(result, plots, out_dir, stem, shade=None) -> list[Path]:
     return paths
 
 
-def _bus_names(res):
-    """The output bus (names with a ``bus`` component) when the model has one, else everything."""
+def _bus_names(res, model=None):
+    """The output bus (names under a bus port of the root, and its declared outputs) when the model
+    has one, else everything recorded."""
     names = res.names()
-    bus = [n for n in names if n.startswith("bus.") or ".bus." in n]
+    if model is not None:
+        from .output_bus import output_bus_names
+        bus = output_bus_names(model, names)
+    else:
+        bus = [n for n in names if n.startswith("bus.")]
     return bus or names
+
+
+def _file_stem(name: str) -> str:
+    """File-name stem of a scenario name (``path/file.py:Name`` -> ``Name``)."""
+    stem = name.rpartition(":")[2] if ":" in name else name
+    return "".join(c if c.isalnum() or c in "-_." else "_" for c in stem) or "run"
 
 
 def _write_logs(res, model, scenario, out_dir, metadata) -> tuple[Path, Path]:
     out_dir.mkdir(parents=True, exist_ok=True)
-    csv_path = out_dir / f"{scenario.name}.csv"
-    mcap_path = out_dir / f"{scenario.name}.mcap"
-    res.to_csv(csv_path, names=_bus_names(res))
+    stem = _file_stem(scenario.name)
+    csv_path = out_dir / f"{stem}.csv"
+    mcap_path = out_dir / f"{stem}.mcap"
+    res.to_csv(csv_path, names=_bus_names(res, model))
     res.to_mcap(mcap_path, model=model, metadata=metadata)
     return csv_path, mcap_path
 
@@ -165,9 +182,15 @@ def _cmd_scenarios(args, reg: Registry) -> int:
     return EXIT_OK
 
 
+def _cmd_models(args, reg: Registry) -> int:
+    for n in reg.model_names():
+        print(n)
+    return EXIT_OK
+
+
 def _cmd_run(args, reg: Registry) -> int:
     scenario = reg.scenario(args.scenario)
-    out_dir = Path(args.out) if args.out else Path("out") / scenario.name
+    out_dir = Path(args.out) if args.out else Path("out") / _file_stem(scenario.name)
     t_end = args.t_end if args.t_end is not None else scenario.t_end
     dt_out = args.dt if args.dt is not None else scenario.dt_out
     overrides = dict(args.set or [])
@@ -194,7 +217,7 @@ def _cmd_run(args, reg: Registry) -> int:
         return _error(str(exc))
 
     csv_path, mcap_path = _write_logs(res, model, scenario, out_dir, metadata)
-    pngs = [] if args.no_plots else write_plots(res, scenario.plots, out_dir, scenario.name,
+    pngs = [] if args.no_plots else write_plots(res, scenario.plots, out_dir, _file_stem(scenario.name),
                                                  shade=getattr(scenario, "shade", None))
     print(f"output folder: {out_dir.resolve()}")
     print(f"  {mcap_path.name}, {csv_path.name}" + "".join(f", {p.name}" for p in pngs))
@@ -240,23 +263,60 @@ def _cmd_info(args, reg: Registry) -> int:
 
 def _cmd_export_fmu(args, reg: Registry) -> int:
     model = _compile(reg.model(args.model))
-    out = model.export_fmu(args.out, fmi_version=args.fmi, kind=args.kind)
-    print(f"wrote {out or args.out} (FMI {args.fmi}, {'co-simulation' if args.kind == 'cs' else 'model exchange'})")
+    opts = {"stop_time": args.stop_time, "tolerance": args.tolerance, "step_size": args.step_size}
+    opts = {k: v for k, v in opts.items() if v is not None}
+    if args.output:
+        opts["outputs"] = list(args.output)
+    if args.parameter_input:
+        opts["parameters_as_inputs"] = list(args.parameter_input)
+    out = model.export_fmu(args.out, fmi_version=args.fmi, kind=args.kind, **opts)
+    import xml.etree.ElementTree as ET
+    import zipfile
+    with zipfile.ZipFile(out or args.out) as z:
+        md = ET.fromstring(z.read("modelDescription.xml"))
+    caus = [v.get("causality") for v in md.iter("ScalarVariable")]
+    what = {"cs": "co-simulation", "me": "model exchange", "both": "model exchange and co-simulation"}[args.kind]
+    print(f"wrote {out or args.out} (FMI {args.fmi}, {what}): {caus.count('input')} inputs, "
+          f"{caus.count('output')} outputs, {caus.count('parameter')} parameters")
     return EXIT_OK
+
+
+def _fmi_version(text: str) -> str:
+    """``--fmi`` value: only 2.0 is implemented."""
+    if text.strip() in ("2", "2.0"):
+        return "2.0"
+    raise argparse.ArgumentTypeError(f"FMI {text} export is not implemented; use --fmi 2.0 (the default)")
+
 
 
 # ------------------------------------------------------------------ parser
 _EPILOG = """commands:
   scenarios            list the named scenarios
+  models               list the named models
   run SCENARIO         simulate a scenario; write SCENARIO.mcap, SCENARIO.csv and PNG plots
   info MODEL           print a model's summary: states, events, parameters, inputs, outputs
   export-fmu MODEL OUT.fmu
-                       export a named model as an FMU
+                       export a model as an FMU (outputs: the vehicle's output bus)
+
+SCENARIO and MODEL may also be your own path/to/file.py:Name (a Scenario, a component class or a
+function returning either); installed packages add theirs with the entry-point groups
+'vlvl.scenarios' and 'vlvl.models'.
 
 exit codes: 0 success, 1 model or simulation error, 2 usage error (unknown name, bad argument)"""
 
 
-def build_parser() -> argparse.ArgumentParser:
+def _names_text(kind: str, names) -> str:
+    names = list(names)
+    return f"{kind}: " + (", ".join(names) if names else "(none)") + "; or path/to/file.py:Name"
+
+
+def build_parser(registry: Registry | None = None) -> argparse.ArgumentParser:
+    """The argument parser; ``--help`` of run/info/export-fmu lists the names of ``registry``."""
+    try:
+        models = registry.model_names() if registry is not None else []
+        scenarios = registry.scenario_names() if registry is not None else []
+    except VlvlError:
+        models, scenarios = [], []
     p = argparse.ArgumentParser(
         prog="vlvl", formatter_class=argparse.RawDescriptionHelpFormatter,
         description="Acausal plant models of vertical-landing vehicles: run scenarios, inspect and export models.",
@@ -267,10 +327,14 @@ def build_parser() -> argparse.ArgumentParser:
 
     s = sub.add_parser("scenarios", description="List the named scenarios.")
     s.set_defaults(func=_cmd_scenarios)
+    m = sub.add_parser("models", description="List the named models.")
+    m.set_defaults(func=_cmd_models)
 
     r = sub.add_parser("run", description="Compile and simulate a scenario; write DIR/SCENARIO.mcap, "
-                       "DIR/SCENARIO.csv and DIR/SCENARIO_<k>.png.")
-    r.add_argument("scenario", metavar="SCENARIO", help="scenario name (see 'vlvl scenarios')")
+                       "DIR/SCENARIO.csv and DIR/SCENARIO_<k>.png. A model given as file.py:Name runs "
+                       "with its defaults (--t-end, default 1 s).",
+                       epilog=_names_text("scenarios", scenarios))
+    r.add_argument("scenario", metavar="SCENARIO", help="scenario name (see 'vlvl scenarios') or file.py:Name")
     r.add_argument("--out", metavar="DIR", help="output folder (default: ./out/SCENARIO)")
     r.add_argument("--t-end", metavar="S", type=_positive, help="end time in s (default: the scenario's)")
     r.add_argument("--dt", metavar="S", type=_positive, help="output grid step in s (default: the scenario's)")
@@ -279,17 +343,30 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--no-plots", action="store_true", help="do not write PNG plots")
     r.set_defaults(func=_cmd_run)
 
-    i = sub.add_parser("info", description="Print a named model's summary: "
-                       "states, algebraic unknowns, events, parameters, inputs, outputs.")
-    i.add_argument("model", metavar="MODEL", help="model name")
+    i = sub.add_parser("info", description="Print a model's summary: "
+                       "states, algebraic unknowns, events, parameters, inputs, outputs.",
+                       epilog=_names_text("models", models))
+    i.add_argument("model", metavar="MODEL", help="model name (see 'vlvl models') or file.py:Name")
     i.set_defaults(func=_cmd_info)
 
-    e = sub.add_parser("export-fmu", description="Export a named model as a self-contained FMU.")
-    e.add_argument("model", metavar="MODEL", help="model name")
+    e = sub.add_parser("export-fmu", description="Export a model as a self-contained FMI 2.0 FMU. Its outputs "
+                       "are the model's output bus (a vehicle's bus.kinematics.*, bus.mass.*, bus.tanks.* ...) "
+                       "unless --output selects others.", epilog=_names_text("models", models))
+    e.add_argument("model", metavar="MODEL", help="model name (see 'vlvl models') or file.py:Name")
     e.add_argument("out", metavar="OUT.fmu", help="FMU file to write")
-    e.add_argument("--fmi", choices=["2.0", "3.0"], default="2.0", help="FMI version (default 2.0)")
-    e.add_argument("--kind", choices=["cs", "me"], default="cs",
-                   help="co-simulation (cs, default) or model exchange (me)")
+    e.add_argument("--fmi", type=_fmi_version, default="2.0", metavar="2.0",
+                   help="FMI version; only 2.0 is implemented (default)")
+    e.add_argument("--kind", choices=["cs", "me", "both"], default="cs",
+                   help="co-simulation (cs, default), model exchange (me) or both in one FMU")
+    e.add_argument("--stop-time", metavar="S", type=_positive, help="DefaultExperiment stopTime (default 1 s)")
+    e.add_argument("--tolerance", metavar="TOL", type=_positive,
+                   help="DefaultExperiment tolerance, also the CS integrator's (default 1e-6)")
+    e.add_argument("--step-size", metavar="S", type=_positive, help="DefaultExperiment stepSize")
+    e.add_argument("--output", metavar="PATTERN", action="append",
+                   help="recorded variables to export as outputs instead of the output bus: a name, a prefix "
+                        "(bus.mass) or a glob (tanksAssembly.tank[*].pendulum1.theta*); repeatable")
+    e.add_argument("--parameter-input", metavar="PATTERN", action="append",
+                   help="tunable parameters to export as (discrete) inputs, e.g. dryBody.m; repeatable")
     e.set_defaults(func=_cmd_export_fmu)
     return p
 
@@ -309,7 +386,11 @@ def main(argv=None, *, registry: Registry | None = None) -> int:
     ``argv`` defaults to ``sys.argv[1:]``; ``registry`` (default ``Registry()``)
     supplies the scenarios and models, e.g. extra ones in tests.
     """
-    parser = build_parser()
+    try:
+        reg = registry if registry is not None else Registry()
+    except VlvlError as exc:
+        return _error(str(exc))
+    parser = build_parser(reg)
     try:
         args = parser.parse_args(argv)
     except SystemExit as exc:   # --help, --version and usage errors: return instead of exiting
@@ -318,7 +399,6 @@ def main(argv=None, *, registry: Registry | None = None) -> int:
         parser.print_help()
         return EXIT_USAGE
     try:
-        reg = registry if registry is not None else Registry()
         return args.func(args, reg)
     except UnknownNameError as exc:
         return _error(str(exc), EXIT_USAGE)

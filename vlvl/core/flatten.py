@@ -280,6 +280,8 @@ def flatten(root: Component) -> FlatDAE:
     flat.components = {c.path: type(c).__name__ for c in comps}
     flat.warnings = []
     flat.extra_names = {}
+    # the root's bus ports (the output bus of a vehicle): FMU outputs, CSV and MCAP channels by default
+    flat.bus_ports = [n for n, c in root._ports.items() if isinstance(c, Bus)]
     groups, objs = _connection_sets(comps)
 
     varmap: dict[str, FlatVar] = {}

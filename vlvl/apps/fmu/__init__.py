@@ -54,10 +54,27 @@ def _warn_limitations(model, dummies):
 
 
 
+def select_interface(model, outputs=None, parameters_as_inputs=()):
+    """(output names, parameter names exported as inputs) of an FMU of ``model``; see :func:`export_fmu`."""
+    from ...core import VlvlError
+    from ..output_bus import match_names, output_bus_names
+    inputs = set(model.inputs())
+    try:
+        if outputs is None:
+            outs = output_bus_names(model)
+        else:
+            outs = match_names(outputs, [n for n in model.output_names if n not in inputs], what="FMU output")
+        pnames = [fp.name for fp in model.flat.parameters]
+        pins = match_names(parameters_as_inputs, pnames, what="parameter") if parameters_as_inputs else []
+    except VlvlError as exc:
+        raise FmuExportError(f"{model.name}: {exc}") from None
+    return [n for n in outs if n not in inputs], pins
+
+
 def export_fmu(model, path, fmi_version: str = "2.0", kind: str = "cs", *, model_identifier: str | None = None,
                start_time: float = 0.0, stop_time: float = 1.0, tolerance: float = 1e-6,
                step_size: float | None = None, cs_method: str = "auto", cross_platforms=("win64",),
-               keep_sources: str | None = None) -> str:
+               keep_sources: str | None = None, outputs=None, parameters_as_inputs=()) -> str:
     """Export ``model`` (a compiled :class:`vlvl.Model`) as an FMI 2.0 FMU at ``path``.
 
     Parameters
@@ -80,6 +97,17 @@ def export_fmu(model, path, fmi_version: str = "2.0", kind: str = "cs", *, model
         (``win64``: ``x86_64-w64-mingw32-gcc``); silently skipped otherwise. ``()`` to disable.
     keep_sources : str, optional
         Directory to copy the generated sources to (for inspection).
+    outputs : list of str, optional
+        Patterns (:func:`vlvl.apps.output_bus.match_names`: exact names, prefixes such as
+        ``bus.mass``, globs with ``*``) of the recorded variables that become FMU outputs
+        (``causality="output"``, with unit and description). Default: the output bus (every signal
+        under a bus port of the root, e.g. a vehicle's ``bus.kinematics.*``, ``bus.mass.*``,
+        ``bus.tanks.*`` ...) and the root's declared outputs. Every other recorded variable stays
+        ``local``.
+    parameters_as_inputs : list of str
+        Patterns of tunable parameters exported as FMU inputs (``causality="input"``,
+        ``variability="discrete"``: set between communication steps, or in event mode for Model
+        Exchange), e.g. ``["dryBody.m", "r_gimbal"]`` (paper §2.3).
 
     Returns the path written.
 
@@ -88,7 +116,7 @@ def export_fmu(model, path, fmi_version: str = "2.0", kind: str = "cs", *, model
     get/set is not provided.
     """
     if str(fmi_version) not in ("2", "2.0"):
-        raise FmuExportError(f"FMI version {fmi_version} is not supported; use fmi_version='2.0'")
+        raise FmuExportError(f"FMI {fmi_version} export is not implemented; only FMI 2.0 (fmi_version='2.0')")
     kind = str(kind).lower()
     if kind not in ("cs", "me", "both"):
         raise FmuExportError(f"kind must be 'cs', 'me' or 'both', not {kind!r}")
@@ -109,7 +137,9 @@ def export_fmu(model, path, fmi_version: str = "2.0", kind: str = "cs", *, model
     x0 = w0[states]
     reinit_w = {k for k, _t, _c in getattr(model, "reinit_targets", [])}
     reinit_states = {i for i, j in enumerate(states) if j in reinit_w}
-    vars_, state_pos, deriv_pos = build_variables(model, fns, x0, reinit_states)
+    out_names, par_inputs = select_interface(model, outputs, parameters_as_inputs)
+    vars_, state_pos, deriv_pos = build_variables(model, fns, x0, reinit_states, outputs=out_names,
+                                                  param_inputs=par_inputs)
     ident = _identifier(model_identifier or model.name)
     guid = new_guid()
     # u: ta = 0, tb = 1 so that the polynomial normalization is regular; c0 carries the value

@@ -78,12 +78,16 @@ class FmuVar:
     deps: list = field(default_factory=list)
 
 
-def build_variables(model, fns, x0, reinit_states):
-    """List of :class:`FmuVar` in ModelVariables order (value references assigned)."""
+def build_variables(model, fns, x0, reinit_states, outputs=None, param_inputs=()):
+    """List of :class:`FmuVar` in ModelVariables order (value references assigned).
+
+    ``outputs``: recorded names that get ``causality="output"`` (default: the root's declared
+    outputs); ``param_inputs``: names of tunable parameters exported as (discrete) inputs."""
     L, red = model.layout, model.reduced
     states = fns.states
     info = model._var_info
-    outputs = set(model.outputs())
+    outputs = set(model.outputs() if outputs is None else outputs)
+    param_inputs = set(param_inputs)
     input_names = {n: (vt, idx) for (n, vt, idx, _b) in L.inputs}
     out_index = {n: k for k, n in enumerate(model.output_names)}
     state_of_name = {L.w_names[j]: k for k, j in enumerate(states)}
@@ -94,13 +98,30 @@ def build_variables(model, fns, x0, reinit_states):
 
     def unit_desc(n):
         vi = info.get(n)
-        return (vi.unit or "", vi.description or "") if vi else ("", "")
+        if not vi:
+            return "", ""
+        desc = vi.description or ""
+        m = re.match(r"^bus signal \((.+)\)$", desc)
+        if m:   # a bus node: describe it by the signal that writes it
+            idx = re.search(r"(\[[\d,]+\])$", n)
+            src = m.group(1) + (idx.group(1) if idx and not m.group(1).endswith("]") else "")
+            si = info.get(src)
+            if si is not None and si.description:
+                desc = f"{si.description} (from {src})"
+        return vi.unit or "", desc
 
     # parameters
     for k, fp in enumerate(model.flat.parameters):
-        vars_.append(FmuVar(fmi_name(fp.name), "Real", "param", k, "parameter", "tunable", "exact",
-                            float(L.p_values[k]), fp.unit or "", fp.description or "",
-                            vmin=fp.min, vmax=fp.max))
+        if fp.name in param_inputs:
+            # a parameter turned into an input (paper §2.3): piecewise constant, changed between
+            # communication steps (CS) or in event mode (ME)
+            vars_.append(FmuVar(fmi_name(fp.name), "Real", "param", k, "input", "discrete", None,
+                                float(L.p_values[k]), fp.unit or "", fp.description or "",
+                                vmin=fp.min, vmax=fp.max))
+        else:
+            vars_.append(FmuVar(fmi_name(fp.name), "Real", "param", k, "parameter", "tunable", "exact",
+                                float(L.p_values[k]), fp.unit or "", fp.description or "",
+                                vmin=fp.min, vmax=fp.max))
         seen.add(vars_[-1].name)
     # inputs
     for n, (vt, idx) in input_names.items():
@@ -195,7 +216,12 @@ def _fmt(x: float) -> str:
 
 def model_description(model, fns, vars_, state_pos, deriv_pos, *, guid, model_identifier, kind, n_ind,
                       directional, experiment, source_files, description=""):
-    """The modelDescription.xml text (``kind``: "me", "cs" or "both")."""
+    """The modelDescription.xml text (``kind``: "me", "cs" or "both").
+
+    With parameters exported as inputs the Outputs and Derivatives carry no ``dependencies``
+    attribute (FMI 2.0: they then depend on every known), because the generated sparsity covers the
+    states and the input signals only."""
+    all_deps = not any(v.kind == "param" and v.causality == "input" for v in vars_)
     L = model.layout
     names = [v.name for v in vars_]
     naming = "structured" if all(is_structured(n) for n in names) else "flat"
@@ -295,13 +321,14 @@ def model_description(model, fns, vars_, state_pos, deriv_pos, *, guid, model_id
         for v in outs:
             r = row_of(v)
             dep = deps_of(r) if r is not None else (str(state_pos[v.index] + 1) if v.kind == "state" else "")
-            out.append(f'      <Unknown index="{pos1[id(v)]}" dependencies="{dep}"/>')
+            out.append(f'      <Unknown index="{pos1[id(v)]}"' + (f' dependencies="{dep}"/>' if all_deps else '/>'))
         out.append('    </Outputs>')
     if nx:
         out.append('    <Derivatives>')
         for k in range(nx):
             v = vars_[deriv_pos[k]]
-            out.append(f'      <Unknown index="{deriv_pos[k] + 1}" dependencies="{deps_of(k)}"/>')
+            out.append(f'      <Unknown index="{deriv_pos[k] + 1}"'
+                       + (f' dependencies="{deps_of(k)}"/>' if all_deps else '/>'))
         out.append('    </Derivatives>')
     init = set()
     for v in vars_:

@@ -174,3 +174,35 @@ def test_callisto_slosh_scenario_phases():
 
 
 DEG_ = np.pi / 180.0
+
+
+def test_dotted_access_on_components_is_one_based_like_the_recorded_names():
+    from vlvl.tanks import Tank
+    vehicle = Callisto()
+    tank2 = vehicle["tanksAssembly.tank[2]"]
+    assert tank2 is vehicle.tanksAssembly.tank[1] and isinstance(tank2, Tank)
+    assert vehicle.find("tanksAssembly.tank[2].pendulum1") is tank2.pendulum1
+    assert vehicle["tanksAssembly.tank[1].nSloshModes"] == 1          # structural parameter: its value
+    assert vehicle["dryBody.m"].decl.unit == "kg"                       # tunable: its declaration
+    assert vehicle["Thrust[3]"].path == "Thrust[3]"                     # an element of a vector port
+    assert vehicle["bus.kinematics"] is vehicle.bus.kinematics
+    with pytest.raises(vlvl.VlvlError, match=r"tank\[1\] \.\. tank\[2\] \(1-based\), not tank\[3\]"):
+        vehicle["tanksAssembly.tank[3]"]
+    with pytest.raises(vlvl.VlvlError, match=r"tanksAssembly has no member 'tankz'; it has: .*tank\[1\]"):
+        vehicle["tanksAssembly.tankz"]
+    with pytest.raises(vlvl.VlvlError, match=r"index 4 out of 1..3"):
+        vehicle["Thrust[4]"]
+
+
+def test_dotted_access_on_models(generic_model):
+    info = generic_model["bus.kinematics.r_0[3]"]
+    assert info.unit == "m" and info.name == "bus.kinematics.r_0[3]"
+    assert generic_model["dryBody.m"].kind == "parameter" and generic_model["dryBody.m"].unit == "kg"
+    names = [v.name for v in generic_model.find("bus.mass")]
+    assert names[0] == "bus.mass.m" and "bus.mass.I[6]" in names and len(names) == 10
+    assert [v.name for v in generic_model.find("body.r_0")] == [f"body.r_0[{i}]" for i in (1, 2, 3)]
+    assert len(generic_model.find("bus.kinematics.euler[*]")) == 3
+    with pytest.raises(vlvl.VlvlError, match=r"'bus.mass' is not a variable but contains 10"):
+        generic_model["bus.mass"]
+    with pytest.raises(vlvl.VlvlError, match=r"did you mean .*dryBody.m"):
+        generic_model["dryBody.mm"]

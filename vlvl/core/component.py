@@ -300,6 +300,105 @@ class Component:
     def __repr__(self):
         return f"<{type(self).__name__} {self.path or '(root)'}>"
 
+    # ------------------------------------------------------------- dotted access
+    def find(self, path: str):
+        """The sub-component, port, bus signal or declaration at the dotted ``path`` below this
+        component, with the 1-based indices of the recorded names: ``vehicle.find("tanksAssembly.tank[2]")``,
+        ``find("tanksAssembly.tank[2].pendulum1")``, ``find("bus.kinematics.r_0")``, ``find("Thrust[3]")``
+        (an element of a vector port). A declaration gives its :class:`~vlvl.core.declarations.Ref`
+        (``.decl`` for unit, description); a structural parameter its value. Unknown names raise
+        :class:`~vlvl.core.errors.ModelDefinitionError` naming the first segment that does not
+        exist and the members that do."""
+        return find_member(self, path)
+
+    def __getitem__(self, path: str):
+        """``component["tanksAssembly.tank[2]"]``: same as :meth:`find`."""
+        if not isinstance(path, str):
+            raise ModelDefinitionError(f"{self._path_or_class()}[{path!r}]: index a component by its dotted "
+                                       f"path string (1-based, e.g. 'tank[2]')")
+        return find_member(self, path)
+
+
+def _split_path(path: str) -> list[str]:
+    """``"a.b[2].c"`` -> ``["a", "b[2]", "c"]`` (dots inside brackets do not split)."""
+    out, depth, cur = [], 0, ""
+    for ch in path:
+        if ch == "[":
+            depth += 1
+        elif ch == "]":
+            depth -= 1
+        if ch == "." and depth == 0:
+            out.append(cur)
+            cur = ""
+        else:
+            cur += ch
+    out.append(cur)
+    return out
+
+
+def _members(node) -> list[str]:
+    if isinstance(node, Component):
+        return list(node._children) + list(node._ports) + list(node._decls)
+    from .connectors import Bus
+    if isinstance(node, Bus):
+        return list(node._entries)
+    return []
+
+
+def find_member(root: Component, path: str):
+    """Resolve the dotted ``path`` below ``root`` (see :meth:`Component.find`)."""
+    import re
+    from .connectors import Bus
+    if not isinstance(path, str) or not path.strip():
+        raise ModelDefinitionError(f"{root._path_or_class()}: empty path")
+    node = root
+    done = []
+    for seg in _split_path(path.strip()):
+        m = re.fullmatch(r"([A-Za-z_][A-Za-z0-9_]*)((?:\[\s*-?\d+\s*(?:,\s*-?\d+\s*)*\])?)", seg)
+        where = ".".join(done) or "(root)"
+        if m is None:
+            raise ModelDefinitionError(f"{root._path_or_class()}: '{path}': malformed segment '{seg}' after {where}")
+        base, index = m.group(1), m.group(2)
+        nxt = None
+        if isinstance(node, Component):
+            if seg in node._children:
+                nxt = node._children[seg]
+            elif base in node._children or (index and base in node.__dict__ and
+                                            isinstance(node.__dict__[base], ComponentArray)):
+                arr = node.__dict__.get(base)
+                n = len(arr) if isinstance(arr, ComponentArray) else 0
+                raise ModelDefinitionError(f"{root._path_or_class()}: '{path}': {where}.{base} has elements "
+                                           f"{base}[1] .. {base}[{n}] (1-based), not {seg}")
+            elif base in node._ports:
+                nxt = node._port_value(base)
+            elif base in node._decls:
+                nxt = node._resolve(node._decls[base])
+                if index:
+                    raise ModelDefinitionError(f"{root._path_or_class()}: '{path}': {seg}: index a "
+                                               f"declaration's value, not its path")
+                index = ""
+            elif base in node.__dict__ and isinstance(node.__dict__[base], ComponentArray):
+                nxt = node.__dict__[base]
+        elif isinstance(node, Bus):
+            if base in node._entries:
+                nxt = node._entries[base]
+        if nxt is None:
+            raise ModelDefinitionError(f"{root._path_or_class()}: '{path}': {where} has no member '{base}'; "
+                                       f"it has: {', '.join(_members(node)) or '(nothing)'}")
+        if index and not isinstance(nxt, Component):
+            idx = [int(i) for i in index[1:-1].split(",")]
+            shape = getattr(nxt, "shape", None)
+            if shape is None or len(idx) != 1 or len(shape) != 1:
+                raise ModelDefinitionError(f"{root._path_or_class()}: '{path}': {where}.{base} is not a vector "
+                                           f"port; {seg} cannot index it")
+            if not 1 <= idx[0] <= shape[0]:
+                raise ModelDefinitionError(f"{root._path_or_class()}: '{path}': index {idx[0]} out of 1..{shape[0]} "
+                                           f"(1-based) for {where}.{base}")
+            nxt = nxt[idx[0] - 1]
+        node = nxt
+        done.append(seg)
+    return node
+
 
 class Environment(Component):
     """Base class of environment components (Modelica ``inner``).

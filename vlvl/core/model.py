@@ -85,6 +85,41 @@ class SymbolLayout:
         return len(self.dv) + len(self.r) + len(self.c)
 
 
+def _model_infos(model) -> dict:
+    out = {v.name: v for v in model.variables()}
+    for fp in model.flat.parameters:
+        out.setdefault(fp.name, VariableInfo(fp.name, "parameter", fp.unit or "", fp.description or ""))
+    return out
+
+
+def model_lookup(model, name: str) -> VariableInfo:
+    """``model[name]`` (see :meth:`Model.__getitem__`)."""
+    infos = _model_infos(model)
+    if name in infos:
+        return infos[name]
+    import difflib
+    under = [n for n in infos if n.startswith(name + ".") or n.startswith(name + "[")]
+    if under:
+        raise ModelDefinitionError(f"{model.name}: '{name}' is not a variable but contains {len(under)} "
+                                   f"(e.g. {', '.join(under[:4])}); use model.find('{name}')")
+    close = difflib.get_close_matches(name, list(infos), n=4, cutoff=0.6)
+    raise ModelDefinitionError(f"{model.name}: no variable or parameter '{name}'" +
+                               (f"; did you mean {', '.join(close)}?" if close else "") +
+                               " (names are dotted, with 1-based indices as recorded)")
+
+
+def model_find(model, pattern: str) -> list:
+    """``model.find(pattern)`` (see :meth:`Model.find`)."""
+    import re
+    infos = _model_infos(model)
+    pattern = str(pattern)
+    if "*" in pattern or "?" in pattern:
+        rx = re.compile("^" + "".join(".*" if c == "*" else "." if c == "?" else re.escape(c)
+                                      for c in pattern) + "$")
+        return [v for n, v in infos.items() if rx.match(n)]
+    return [v for n, v in infos.items() if n == pattern or n.startswith(pattern + ".") or n.startswith(pattern + "[")]
+
+
 def dm_to_numpy(dm) -> np.ndarray:
     """Dense numpy copy of a CasADi DM, without the slow Python-list path for dense matrices."""
     if dm.is_dense():
@@ -479,6 +514,19 @@ class Model:
 
     def warnings(self) -> list[str]:
         return list(self._warnings)
+
+    # ------------------------------------------------------------- dotted access
+    def __getitem__(self, name: str) -> VariableInfo:
+        """``model["tanksAssembly.tank[2].m_liq"]``: the :class:`VariableInfo` of a recorded variable
+        or of a tunable parameter (kind ``"parameter"``), by its dotted, 1-based name; unknown names
+        raise :class:`~vlvl.core.errors.ModelDefinitionError` with close names."""
+        return model_lookup(self, name)
+
+    def find(self, pattern: str) -> list:
+        """Every :class:`VariableInfo` (variables and tunable parameters) whose name is ``pattern``,
+        starts with ``pattern`` at a name boundary (``"tanksAssembly.tank[2]"``, ``"body.r_0"``) or
+        matches it as a glob (``*``, ``?``; brackets are literal); ``[]`` if none."""
+        return model_find(self, pattern)
 
     def __repr__(self):
         return f"<vlvl.Model {self.name}: {len(self.states())} states, {len(self.reduced.equations)} equations>"

@@ -8,7 +8,7 @@ import pytest
 import vlvl as vl
 from vlvl.tanks import check_static_properties, cylinder_slosh, cylinder_tank_table, derive_rigid_part
 
-TABLE = Path(__file__).resolve().parents[3] / "shared" / "refdata" / "slosh" / "cylinder_first_mode_table.csv"
+TABLE = Path(__file__).resolve().parents[1] / "data" / "refdata" / "slosh" / "cylinder_first_mode_table.csv"
 
 
 def _table():
@@ -17,7 +17,6 @@ def _table():
     return {float(r["h_over_R"]): {k: float(v) for k, v in r.items()} for r in rows}
 
 
-@pytest.mark.skipif(not TABLE.exists(), reason="shared/refdata/slosh not available")
 @pytest.mark.parametrize("h_over_r", [0.25, 1.0, 2.0])
 def test_first_mode_against_cylinder_table(h_over_r):
     ref = _table()[h_over_r]
@@ -31,7 +30,6 @@ def test_first_mode_against_cylinder_table(h_over_r):
     assert mode.zeta == pytest.approx(ref["zeta_MikishevDorozhkin"], rel=1e-2)
 
 
-@pytest.mark.skipif(not TABLE.exists(), reason="shared/refdata/slosh not available")
 def test_similarity_in_radius():
     ref = _table()[1.0]
     R = 0.55                      # CALLISTO-size tank radius

@@ -355,3 +355,58 @@ def test_contracts_none_variant_and_slot():
     res = vl.compile(full).simulate(t_end=1.0, dt_out=0.5)
     assert abs(res.final("tanks.m_liq_total") - 1000.0 * np.pi * 0.25) < 1e-9
     assert abs(res.final("body.v_0[3]") + G) < 1e-6               # free fall: the liquid is weightless
+
+
+def test_slosh_analog_follows_the_actual_axial_acceleration():
+    """A tank tabulated for Earth gravity, flown on the Moon: frequency and damping are those of the
+    analytic cylinder at 1.62 m/s2 (zeta ~ g^-1/4, Mikishev-Dorozhkin), not the table's."""
+    R, H, rho, nu, fill, g_moon = 1.0, 3.0, 900.0, 1e-4, 1.3, 1.62
+    tank = Tank.cylinder(R, H, rho, fill0=fill, n_modes=1, nu=nu, theta_start=[[0.02, 0.0]])   # table at G
+    model = vl.compile(FixedTankRig(tank, g=g_moon))
+    moon = cylinder_slosh(R, fill, rho, g=g_moon, nu=nu).modes[0]
+    earth = cylinder_slosh(R, fill, rho, g=G, nu=nu).modes[0]
+    assert moon.zeta / earth.zeta == pytest.approx((G / g_moon) ** 0.25, rel=1e-12)
+    res = model.simulate(t_end=10 * 2 * np.pi / moon.omega, dt_out=0.005, inputs=dict(mdot=0.0, suppress=False))
+    # damper at t = 0: C = 2 zeta(a) m l^2 omega(a), omega(a) = sqrt(a / l)
+    m, l = res["tank.pendulum1.m"][0], res["tank.pendulum1.l"][0]
+    assert res["tank.pendulum1.omega"][0] == pytest.approx(moon.omega, rel=2e-3)
+    assert res["tank.pendulum1.C_theta"][0] == pytest.approx(2 * moon.zeta * m * l ** 2 * moon.omega, rel=5e-3)
+    th = res["tank.theta1[1]"]
+    omega = 2 * np.pi / period(res.t, th)
+    assert omega == pytest.approx(moon.omega, rel=5e-3)
+    # envelope decay exp(-zeta omega t) from the first and last positive peaks
+    pk = np.flatnonzero((th[1:-1] > th[:-2]) & (th[1:-1] >= th[2:])) + 1
+    zeta = np.log(th[pk[0]] / th[pk[-1]]) / (omega * (res.t[pk[-1]] - res.t[pk[0]]))
+    assert zeta == pytest.approx(moon.zeta, rel=0.03)
+    assert abs(zeta / earth.zeta - 1) > 0.3          # the Earth table value would be 36 % low
+
+
+def test_initial_liquid_mass_is_a_load_argument_and_an_ordinary_start_override():
+    R, H, rho = 0.5, 2.0, 1000.0
+    full = rho * np.pi * R ** 2 * H
+    asm = TanksAssembly(tanks=[Tank.cylinder(R, H, rho), Tank.cylinder(R, H, rho)], massFlow="input",
+                        load=[0.5 * full, 0.25 * full])
+    assert asm["tank[1].tables.m_liq_start"] == pytest.approx(0.5 * full)
+    with pytest.raises(vl.VlvlError, match=r"tank\[2\].*load 2000 kg is outside the tank's table"):
+        TanksAssembly(tanks=[Tank.cylinder(R, H, rho), Tank.cylinder(R, H, rho)], load=[100.0, 2000.0])
+    with pytest.raises(vl.VlvlError, match=r"load gives 1 masses for 2 tanks"):
+        TanksAssembly(tanks=[Tank.cylinder(R, H, rho), Tank.cylinder(R, H, rho)], load=[100.0])
+
+    class Rig(vl.Component):
+        def __init__(self, **kw):
+            super().__init__(**kw)
+            self.world = mb.World(g=G, n=[0.0, 0.0, -1.0])
+            self.fixed = mb.Fixed()
+            self.tanks = TanksAssembly(tanks=[Tank.cylinder(R, H, rho)], massFlow="input")
+            self.flow = mb.VectorConstant(k=[0.0])
+            self.off = BooleanConstant(k=False)
+            self.connect(self.fixed.frame_b, self.tanks.frame_a)
+            self.connect(self.flow.y, self.tanks.mdot)
+            self.connect(self.off.y, self.tanks.suppressSloshing)
+
+    model = vl.compile(Rig())
+    res = model.simulate(t_end=0.1, dt_out=0.1, start={"tanks.tank[1].tables.m_liq": 0.3 * full})
+    assert res["tanks.tank[1].m_liq"][0] == pytest.approx(0.3 * full, rel=1e-12)
+    assert res["tanks.tank[1].fill"][0] == pytest.approx(0.3 * H, rel=1e-9)
+    # the static load on the structure is the weight of that liquid
+    assert -res["tanks.f_liq[3]"][0] == pytest.approx(0.3 * full * G, rel=1e-8)

@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import casadi as ca
+import numpy as np
 
 from ..core import Component, Parameter, RealInput, RealOutput
 from ..core.errors import ModelDefinitionError, ParameterError
@@ -102,6 +103,10 @@ class TanksAssembly(TanksAssemblyContract):
     Isp : s
     mixtureRatio : 1
         Oxidizer over fuel mass flow.
+    load : list of kg (constructor keyword)
+        Initial liquid mass of each tank (the propellant load), within each tank's table;
+        default: each tank's own ``m_liq_start``. At simulate time the same is an ordinary start
+        override, ``start={"tanksAssembly.tank[1].tables.m_liq": 900.0}``.
     """
 
     partial = False
@@ -110,7 +115,7 @@ class TanksAssembly(TanksAssemblyContract):
     Isp = Parameter(300.0, unit="s", min=0.0, description="Specific impulse")
     mixtureRatio = Parameter(3.5, unit="1", min=0.0, description="Oxidizer to fuel mass flow ratio")  # noqa: N815
 
-    def __init__(self, tanks=None, **kw):
+    def __init__(self, tanks=None, load=None, **kw):
         tanks = list(tanks or [])
         if not tanks or not all(isinstance(t, Tank) for t in tanks):
             raise ModelDefinitionError("TanksAssembly: tanks must be a non-empty list of Tank instances "
@@ -131,6 +136,12 @@ class TanksAssembly(TanksAssemblyContract):
         if "mono" in kinds and len(set(kinds)) > 1:
             raise ParameterError(f"TanksAssembly: 'mono' tanks cannot be mixed with oxidizer/fuel tanks, got {kinds}")
         self.tank = tanks
+        if load is not None:
+            loads = list(np.atleast_1d(np.asarray(load, dtype=float)))
+            if len(loads) != K:
+                raise ParameterError(f"TanksAssembly: load gives {len(loads)} masses for {K} tanks")
+            for t, m in zip(self.tank, loads):
+                t.set_load(m)
         self.flows = MassFlowDistribution(nTanks=K, massFlow=self.massFlow, propellant=kinds, Isp=self.Isp,
                                           mixtureRatio=self.mixtureRatio)
         if self.massFlow == "input":

@@ -152,7 +152,10 @@ class Pendulum(Component):
 
     where ``a`` is the current axial specific force at the hinge, ``a = n_0 . (a_hinge - g)`` (the
     longitudinal acceleration that settles the liquid), made positive smoothly:
-    ``a_pos = (a + sqrt(a^2 + a_eps^2)) / 2``. While ``suppressSloshing`` is true, a rotational spring
+    ``a_pos = (a + sqrt(a^2 + a_eps^2)) / 2``. The frequency follows ``a`` by construction; with
+    ``zetaExponent = p > 0`` the damping ratio does too: ``zeta_eff = zeta (g_ref / a_pos)^p``
+    (the input ``zeta`` is the value at the axial acceleration ``g_ref``; the Mikishev-Dorozhkin
+    correlations scale as ``g^-1/4`` for cylinders, ``g^-0.18`` for spheres). While ``suppressSloshing`` is true, a rotational spring
     ``K_s = m l^2 omega_s^2`` (``omega_s = 10 / tSuppress``) and the damper
     ``C_s = 2 m l^2 sqrt(omega_s^2 + a_pos / l)`` (critical damping of the spring plus the gravity
     pendulum) replace ``0`` and ``C_theta``: the pendulum returns to ``theta = 0`` (deflection
@@ -170,7 +173,7 @@ class Pendulum(Component):
     m : RealInput (kg)
         Pendulum (slosh) mass.
     zeta : RealInput (1)
-        Damping ratio of the mode.
+        Damping ratio of the mode (at the axial acceleration ``g_ref`` when ``zetaExponent > 0``).
     suppressSloshing : BooleanInput
         Drive the pendulum to neutral and hold it while true.
     theta : RealOutput (rad, 2)
@@ -191,6 +194,10 @@ class Pendulum(Component):
         Settling time of the suppression spring-damper.
     a_eps : m/s2
         Smoothing of the positive part of the axial acceleration.
+    zetaExponent : 1 (structural)
+        Exponent ``p`` of the damping-ratio scaling with the axial acceleration (0: none).
+    g_ref : m/s2
+        Axial acceleration at which ``zeta`` is given.
     Variables
     ---------
     a_axial : m/s2
@@ -217,6 +224,9 @@ class Pendulum(Component):
     w_start = Parameter([0.0, 0.0], structural=True, description="Initial angle rates (rad/s)")
     tSuppress = Parameter(1.0, unit="s", min=0.0, description="Settling time of the suppression")  # noqa: N815
     a_eps = Parameter(1e-3, unit="m/s2", min=0.0, description="Smoothing of the positive axial acceleration")
+    zetaExponent = Parameter(0.0, structural=True,  # noqa: N815
+                             description="p of zeta_eff = zeta (g_ref / a)^p (0: zeta used as given)")
+    g_ref = Parameter(9.80665, unit="m/s2", min=0.0, description="Axial acceleration the input zeta is for")
     a_axial = Variable(0.0, unit="m/s2", description="Axial specific force at the hinge")
     omega = Variable(0.0, unit="rad/s", description="Pendulum natural frequency sqrt(a/l)")
     C_theta = Variable(0.0, unit="N.m.s/rad", description="Current rotational damping coefficient")
@@ -256,7 +266,9 @@ class Pendulum(Component):
         ml2 = self.m * self.l ** 2
         self.eq(self.omega, ca.sqrt(a_pos / self.l))
         w_s = 10.0 / self.tSuppress
-        c_free = 2.0 * self.zeta * ml2 * self.omega
+        p = float(self.zetaExponent)
+        zeta = self.zeta if p == 0.0 else self.zeta * (self.g_ref / a_pos) ** p
+        c_free = 2.0 * zeta * ml2 * self.omega
         c_supp = 2.0 * ml2 * ca.sqrt(w_s ** 2 + a_pos / self.l)
         supp = self.suppressSloshing
         self.eq(self.C_theta, ca.if_else(supp, c_supp, c_free))

@@ -286,6 +286,16 @@ class Tank(TankContract):
         Validity limit of the pendulum angles (normalization of ``theta{i}_norm``).
     tSuppress : s
         Settling time of the pendula when ``suppressSloshing`` is set (see :class:`Pendulum`).
+    g_table : m/s2
+        Axial acceleration for which the table's ``zeta`` were computed.
+    zetaExponent : 1 (structural)
+        The pendula scale their damping ratio with the axial acceleration they feel,
+        ``zeta (g_table / a)^zetaExponent`` (0: the table's ``zeta`` as is). The frequencies always
+        follow the actual acceleration (``omega = sqrt(a / l)``): the tabulated arm lengths
+        ``l = g / omega^2`` do not depend on ``g``. ``Tank.cylinder`` / ``Tank.sphere`` set both.
+
+    Initial liquid mass: ``m_liq_start`` (construction), :meth:`set_load`, or at simulate time the
+    ordinary start override ``start={"<tank path>.tables.m_liq": kg}`` (any value within the table).
     """
 
     partial = False
@@ -313,6 +323,10 @@ class Tank(TankContract):
     w_start = Parameter(None, structural=True, description="Initial pendulum rates (nSloshModes x 2)")
     theta_max = Parameter(0.35, unit="rad", min=0.0, description="Validity limit of the pendulum angles")
     tSuppress = Parameter(1.0, unit="s", min=0.0, description="Settling time of the sloshing suppression")  # noqa: N815
+    g_table = Parameter(9.80665, unit="m/s2", min=0.0,
+                        description="Axial acceleration the table's damping ratios were computed for")
+    zetaExponent = Parameter(0.0, structural=True,  # noqa: N815
+                             description="Damping ratio scales as (g_table / a_axial)^zetaExponent")
 
     def __init__(self, **kw):
         super().__init__(**kw)
@@ -338,7 +352,8 @@ class Tank(TankContract):
         self.connect(self.tables.r_CM0, self.liquid.r_CM)
         self.connect(self.tables.I0, self.liquid.I)
         for i in range(1, K + 1):
-            p = Pendulum(n=list(n), theta_start=list(th0[i - 1]), w_start=list(w0[i - 1]), tSuppress=self.tSuppress)
+            p = Pendulum(n=list(n), theta_start=list(th0[i - 1]), w_start=list(w0[i - 1]), tSuppress=self.tSuppress,
+                         zetaExponent=float(self.zetaExponent), g_ref=self.g_table)
             setattr(self, f"pendulum{i}", p)
             self.connect(self.mount.frame_b, p.frame_a)
             for name in ("h", "h_d", "l", "l_d", "m", "zeta"):
@@ -348,6 +363,18 @@ class Tank(TankContract):
         for name in ("m_liq", "fill", "fillFraction", "r_CM_liq", "I_liq", "f_liq", "t_liq", "f_slosh", "t_slosh",
                      "theta1", "theta2", "theta3", "theta1_norm", "theta2_norm", "theta3_norm"):
             self.connect(getattr(self, name), getattr(self.bus, name))
+
+    def set_load(self, m_liq: float):
+        """Set the initial liquid mass (kg) of this tank (before compiling); it must lie within the
+        table (from its first row, the empty residual, to its last row, full)."""
+        tab = self._table
+        x = float(m_liq)
+        lo, hi = float(tab["m_liq"][0]), float(tab["m_liq"][-1])
+        if not lo <= x <= hi * (1 + 1e-12):
+            raise ParameterError(f"{self._path_or_class()}: load {x:g} kg is outside the tank's table "
+                                 f"[{lo:g}, {hi:g}] kg (empty residual .. full)")
+        self.tables._param_values["m_liq_start"] = x
+        self.tables._starts["m_liq"] = Start(x, fixed=True)
 
     def mass_parts(self) -> list:
         """This tank's liquid as one mass part (:mod:`vlvl.buses.mass_properties`)."""
@@ -375,6 +402,8 @@ class Tank(TankContract):
         fills = np.geomspace(fill_min, height, int(n_table))
         tab = cylinder_tank_table(R, fills, rho, g=g, nu=nu, n_modes=n_modes)
         tab = {k: v for k, v in tab.items() if k != "omega"}
+        kw.setdefault("g_table", g)
+        kw.setdefault("zetaExponent", 0.25)     # Mikishev-Dorozhkin: zeta ~ g^-1/4
         return cls(table=tab, nSloshModes=n_modes, m_liq_start=rho * np.pi * R ** 2 * fill0, **kw)
 
     def equations(self):

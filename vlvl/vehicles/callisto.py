@@ -45,7 +45,7 @@ from __future__ import annotations
 import math
 
 from ..core import Parameter
-from ..core.errors import ModelDefinitionError
+from ..core.errors import ModelDefinitionError, ParameterError
 from .generic_vehicle import GenericVehicle
 from .interfaces import NoLegs, NoTvc
 
@@ -66,18 +66,48 @@ CALLISTO_LIFTOFF_MASS = 4000.0  # kg, "around four tonnes"
 CALLISTO_MAX_THRUST = 40.0e3    # N
 
 
-def callisto_tanks():
+def propellant_load(load=None) -> dict:
+    """Initial propellant mass per tank (kg) for a ``load``: ``None`` (the assumed lift-off load of
+    :data:`CALLISTO_TANKS`), a fraction of it (``0.5``) or a dict ``{"LOX": kg, "LH2": kg}`` (missing
+    tanks keep their lift-off load). Each must fit its tank (up to the tank length)."""
+    out = {k: d["m_liq"] for k, d in CALLISTO_TANKS.items()}
+    if load is None:
+        return out
+    if isinstance(load, dict):
+        unknown = set(load) - set(out)
+        if unknown:
+            raise ParameterError(f"Callisto: load names unknown tanks {sorted(unknown)}; tanks are {sorted(out)}")
+        out.update({k: float(v) for k, v in load.items()})
+    else:
+        frac = float(load)
+        if not 0.0 < frac:
+            raise ParameterError(f"Callisto: load fraction {load!r} must be positive")
+        out = {k: frac * v for k, v in out.items()}
+    for k, m in out.items():
+        d = CALLISTO_TANKS[k]
+        cap = d["density"] * math.pi * d["radius"] ** 2 * d["length"]
+        if not 0.0 < m <= cap * (1 + 1e-12):
+            raise ParameterError(f"Callisto: {k} load {m:g} kg must be within (0, {cap:.1f}] kg (the full tank)")
+    return out
+
+
+def callisto_tanks(load=None):
     """The default tanks variant of Callisto: ``TanksAssembly`` of ``tank[1]`` = LOX and ``tank[2]`` =
     LH2, upright flat-bottomed cylinders (``Tank.cylinder``, analytic slosh tables) with one slosh mode
-    each, full at lift-off, drained by the thrust (``massFlow="thrust"``: ``|Thrust| / (Isp g0)``
-    split by the mixture ratio); every value from :data:`CALLISTO_TANKS`, :data:`CALLISTO_ISP`,
-    :data:`CALLISTO_MIXTURE_RATIO` (assumed)."""
+    each, loaded with :func:`propellant_load` ``(load)`` (default: the assumed lift-off load), drained
+    by the thrust (``massFlow="thrust"``: ``|Thrust| / (Isp g0)`` split by the mixture ratio); every
+    value from :data:`CALLISTO_TANKS`, :data:`CALLISTO_ISP`, :data:`CALLISTO_MIXTURE_RATIO` (assumed)."""
     from ..tanks import Tank, TanksAssembly
+    loads = propellant_load(load)
     tanks = []
     for name in ("LOX", "LH2"):
         d = CALLISTO_TANKS[name]
         R = d["radius"]
-        fill0 = d["m_liq"] / (d["density"] * math.pi * R ** 2)
+        fill0 = loads[name] / (d["density"] * math.pi * R ** 2)
+        fill_min = min(0.05 * R, d["length"] / 20.0)
+        if fill0 < fill_min:
+            raise ParameterError(f"Callisto: {name} load {loads[name]:g} kg is below the tank's empty residual "
+                                 f"({d['density'] * math.pi * R ** 2 * fill_min:.2f} kg)")
         tanks.append(Tank.cylinder(R, d["length"], d["density"], fill0=fill0, n_modes=1, r_tank=list(d["r_tank"]),
                                    n_axis=[0.0, 0.0, 1.0]))
     return TanksAssembly(tanks=tanks, massFlow="thrust", propellant=("oxidizer", "fuel"), Isp=CALLISTO_ISP,
@@ -92,6 +122,12 @@ class Callisto(GenericVehicle):
     ----------
     enableLegs, enableTvc : bool (structural)
         Paper flags; snake_case aliases ``enable_legs``, ``enable_tvc``.
+    load : float or dict (constructor keyword)
+        Propellant load of the default tanks (:func:`propellant_load`): a fraction of the assumed
+        lift-off load or ``{"LOX": kg, "LH2": kg}``. At simulate time the initial liquid mass is an
+        ordinary start override: ``start={"tanksAssembly.tank[1].tables.m_liq": 900.0}`` (LOX).
+    gravity : str or float (constructor keyword)
+        ``"earth"`` (default), ``"moon"``, ``"mars"`` or m/s2 (see :class:`GenericVehicle`).
     """
 
     DRY_BODY = CALLISTO_DRY_BODY
@@ -101,14 +137,17 @@ class Callisto(GenericVehicle):
     enableLegs = Parameter(True, structural=True, description="Include the landing legs")  # noqa: N815
     enableTvc = Parameter(True, structural=True, description="Include the TVC system")  # noqa: N815
 
-    def __init__(self, enable_legs=None, enable_tvc=None, **kw):
+    def __init__(self, enable_legs=None, enable_tvc=None, load=None, **kw):
         for alias, name, value in (("enable_legs", "enableLegs", enable_legs),
                                    ("enable_tvc", "enableTvc", enable_tvc)):
             if value is not None:
                 if name in kw and bool(kw[name]) != bool(value):
                     raise ModelDefinitionError(f"Callisto: {alias}={value!r} contradicts {name}={kw[name]!r}")
                 kw[name] = bool(value)
-        kw.setdefault("tanksAssembly", callisto_tanks)
+        if load is not None and "tanksAssembly" in kw:
+            raise ModelDefinitionError("Callisto: load= sets the default tanks; it cannot be combined with "
+                                       "tanksAssembly= (give that assembly its own load)")
+        kw.setdefault("tanksAssembly", callisto_tanks if load is None else (lambda: callisto_tanks(load)))
         # enableLegs/enableTvc = False always select the none variants; True will select LegsAssembly /
         # TvcSystemV1 once those libraries exist (later issues) and selects the none variants until then
         kw.setdefault("legsAssembly", NoLegs)

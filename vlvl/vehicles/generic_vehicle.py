@@ -13,6 +13,7 @@ import casadi as ca
 from ..blocks.sources import BooleanConstant
 from ..buses import MassPropertiesAggregator, VehicleBus, VehicleStateSensor, collect_mass_parts
 from ..core import BooleanInput, Component, Parameter, Port, RealInput, RealOutput, Slot
+from ..core.errors import ParameterError
 from ..multibody import Body, FixedTranslation, World
 from ..multibody.frames import Frame_b
 from ..tanks.interfaces import NoTanks, TanksAssemblyContract
@@ -20,6 +21,26 @@ from .dry_body import DryBody
 from .interfaces import ContactContract, LegsContract, NoContact, NoLegs, NoTvc, TvcContract
 
 ZERO3 = [0.0, 0.0, 0.0]
+#: Surface gravity presets (m/s2) of ``GenericVehicle(gravity=...)``: standard gravity, and the
+#: NASA planetary fact sheet values of the Moon and Mars.
+GRAVITY_PRESETS = {"earth": 9.80665, "moon": 1.62, "mars": 3.71}
+
+
+def gravity_value(gravity) -> float:
+    """m/s2 of a preset name (``"earth"``, ``"moon"``, ``"mars"``, any case) or a positive number."""
+    if isinstance(gravity, str):
+        key = gravity.strip().lower()
+        if key not in GRAVITY_PRESETS:
+            raise ParameterError(f"gravity = {gravity!r}: unknown preset; choose one of {', '.join(GRAVITY_PRESETS)} "
+                                 f"or give m/s2")
+        return GRAVITY_PRESETS[key]
+    try:
+        g = float(gravity)
+    except (TypeError, ValueError):
+        raise ParameterError(f"gravity = {gravity!r}: give a preset name or m/s2") from None
+    if not (g >= 0.0 and g < float("inf")):
+        raise ParameterError(f"gravity = {gravity!r} m/s2 must be finite and >= 0")
+    return g
 
 
 class FrameForce(Component):
@@ -116,6 +137,13 @@ class GenericVehicle(Component):
         Initial Euler angles 3-2-1 ``{psi, theta, phi}`` (same convention as ``bus.kinematics.euler``).
     w_0_start : rad/s (structural)
         Initial angular velocity, resolved in world.
+    g : m/s2
+        Gravity of the environment (tunable: ``params={"g": 1.62}``); the constructor keyword
+        ``gravity`` takes a preset of :data:`GRAVITY_PRESETS` (``"earth"``, ``"moon"``, ``"mars"``)
+        or m/s2. It is the only gravity setting: the world applies it to every mass, and the slosh
+        analogs take their restoring acceleration (pendulum frequency and damping) from the axial
+        acceleration they actually feel, so nothing else needs it (the ``g0`` of ``Isp`` is the
+        standard gravity by definition).
     suppressSloshingInput : bool (structural)
         Expose ``suppressSloshing`` as a top-level input.
     dryBody : dict (constructor keyword)
@@ -157,14 +185,20 @@ class GenericVehicle(Component):
     v_0_start = Parameter(ZERO3, structural=True, description="Initial velocity of F_S (world)")
     angles_start = Parameter(ZERO3, structural=True, description="Initial Euler angles 3-2-1 {psi, theta, phi}")
     w_0_start = Parameter(ZERO3, structural=True, description="Initial angular velocity (world)")
+    g = Parameter(GRAVITY_PRESETS["earth"], unit="m/s2", min=0.0,
+                  description="Gravity acceleration of the environment (world.g), along -z_W")
     suppressSloshingInput = Parameter(False, structural=True,  # noqa: N815
                                       description="Expose suppressSloshing as an input")
 
-    def __init__(self, dryBody=None, **kw):  # noqa: N803
+    def __init__(self, dryBody=None, gravity=None, **kw):  # noqa: N803
+        if gravity is not None:
+            if "g" in kw and float(kw["g"]) != gravity_value(gravity):
+                raise ParameterError(f"{type(self).__name__}: gravity={gravity!r} contradicts g={kw['g']!r}")
+            kw["g"] = gravity_value(gravity)
         kw.setdefault("r_gimbal", list(self.R_GIMBAL))
         kw.setdefault("r_rcs", list(self.R_RCS))
         super().__init__(**kw)
-        self.world = World(n=[0.0, 0.0, -1.0])
+        self.world = World(n=[0.0, 0.0, -1.0], g=self.g)
         self.body = Body(free=True, m=0.0, r_CM=ZERO3, I_11=0.0, I_22=0.0, I_33=0.0,
                          r_0_start=list(self.r_0_start), v_0_start=list(self.v_0_start),
                          angles_start=list(self.angles_start), sequence_start=(3, 2, 1),

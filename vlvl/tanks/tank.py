@@ -406,6 +406,56 @@ class Tank(TankContract):
         kw.setdefault("zetaExponent", 0.25)     # Mikishev-Dorozhkin: zeta ~ g^-1/4
         return cls(table=tab, nSloshModes=n_modes, m_liq_start=rho * np.pi * R ** 2 * fill0, **kw)
 
+    @classmethod
+    def sphere(cls, R, rho, fill0=None, n_modes=1, *, g=9.80665, nu=1e-6, n_table=30, fill_min=None,
+               fill_max=None, **kw) -> "Tank":
+        """Spherical tank of radius ``R`` (m), liquid density ``rho`` (kg/m3), filled to the height
+        ``fill0`` (m above the bottom pole, default ``fill_max``), ``n_modes`` pendula from the
+        potential-flow table of :mod:`~vlvl.tanks.axisymmetric_slosh` (hinge at the sphere centre at every
+        fill level; damping from the Mikishev-Dorozhkin sphere correlation at ``g`` and ``nu``, scaled
+        with the felt acceleration as ``g^-0.18``) on ``n_table`` fill heights from ``fill_min``
+        (default ``0.05 R``) to ``fill_max`` (default ``1.9 R``: above it the free surface vanishes
+        and so does the slosh mode)."""
+        from .axisymmetric_slosh import ZETA_EXPONENT, sphere_contour
+        return cls._axisymmetric(sphere_contour(R), rho, fill0, n_modes, g, nu, n_table,
+                                 0.05 * R if fill_min is None else fill_min,
+                                 1.9 * R if fill_max is None else fill_max, ZETA_EXPONENT["sphere"], "Tank.sphere", kw)
+
+    @classmethod
+    def domed_cylinder(cls, R, length, rho, fill0=None, n_modes=1, *, dome=None, g=9.80665, nu=1e-6, n_table=30,
+                       fill_min=None, fill_max=None, **kw) -> "Tank":
+        """Upright cylinder of radius ``R`` with a cylindrical section ``length`` long between two elliptic
+        domes of height ``dome`` (default ``R``: hemispheres), the fill height measured from the bottom
+        pole; analog from :mod:`~vlvl.tanks.axisymmetric_slosh` (damping: the cylinder correlation with the
+        liquid depth, an assumption) on ``n_table`` fills from ``fill_min`` (default a tenth of the bottom
+        dome, or ``0.05 R``) to ``fill_max`` (default 95 % into the top dome)."""
+        from .axisymmetric_slosh import ZETA_EXPONENT, domed_cylinder_contour
+        c = domed_cylinder_contour(R, length, dome)
+        lo = (0.1 * c.dome if c.dome > 0 else 0.05 * R) if fill_min is None else fill_min
+        hi = (c.height - 0.05 * c.dome if c.dome > 0 else 0.999 * c.height) if fill_max is None else fill_max
+        return cls._axisymmetric(c, rho, fill0, n_modes, g, nu, n_table, lo, hi, ZETA_EXPONENT["cylinder"],
+                                 "Tank.domed_cylinder", kw)
+
+    @classmethod
+    def _axisymmetric(cls, contour, rho, fill0, n_modes, g, nu, n_table, fill_min, fill_max, p, where, kw):
+        from .axisymmetric_slosh import axisymmetric_tank_table
+        fill_min, fill_max = float(fill_min), float(fill_max)
+        if not 0 < fill_min < fill_max < contour.height:
+            raise ParameterError(f"{where}: need 0 < fill_min ({fill_min}) < fill_max ({fill_max}) < tank height "
+                                 f"({contour.height}) m")
+        fill0 = fill_max if fill0 is None else float(fill0)
+        if not fill_min <= fill0 <= fill_max:
+            raise ParameterError(f"{where}: fill0 = {fill0} m must be within [{fill_min}, {fill_max}] m")
+        fills = np.linspace(fill_min, fill_max, int(n_table))
+        tab = axisymmetric_tank_table(contour, fills, rho, g=g, nu=nu, n_modes=max(int(n_modes), 1))
+        if int(n_modes) == 0:
+            tab = {k: (v[:0] if k in ("m", "h", "l", "zeta", "omega") else v) for k, v in tab.items()}
+        tab = {k: v for k, v in tab.items() if k != "omega"}
+        m_start = float(np.clip(rho * contour.volume_below(fill0), tab["m_liq"][0], tab["m_liq"][-1]))
+        kw.setdefault("g_table", g)
+        kw.setdefault("zetaExponent", p)
+        return cls(table=tab, nSloshModes=int(n_modes), m_liq_start=m_start, **kw)
+
     def equations(self):
         K = self.nSloshModes
         tb = self.tables

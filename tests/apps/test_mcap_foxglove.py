@@ -9,7 +9,7 @@ import pytest
 from mcap.reader import make_reader
 
 import vlvl as vl
-from vlvl.apps.mcap_log import foxglove_schema, vehicle_frames
+from vlvl.apps.mcap_log import channel_layout, foxglove_schema
 from vlvl.vehicles import Callisto
 
 jsonschema = pytest.importorskip("jsonschema")
@@ -58,21 +58,38 @@ def test_embedded_schemas_are_the_vendored_official_ones():
         assert foxglove_schema(f"foxglove.{name}") == ref
 
 
-def test_vehicle_detection():
-    assert vehicle_frames(["mass.s", "body.r_0[1]"]) is None
-    names = [f"vehicle.body.r_0[{i}]" for i in (1, 2, 3)] + [f"vehicle.body.Q[{i}]" for i in (1, 2, 3, 4)]
-    fr = vehicle_frames(names, {"vehicle.tanksAssembly.tank[1].r_tank[1]": 0.0,
-                                "vehicle.tanksAssembly.tank[1].r_tank[2]": 0.0,
-                                "vehicle.tanksAssembly.tank[1].r_tank[3]": 2.0})
-    assert fr["prefix"] == "vehicle."
-    assert [t["r_tank"] for t in fr["tanks"]] == [[0.0, 0.0, 2.0]]
+def test_schemas_are_readable_package_data():
+    from importlib import resources
+    files = resources.files("vlvl.apps").joinpath("foxglove_schemas")
+    for name in ("FrameTransform", "SceneUpdate"):
+        text = files.joinpath(f"{name}.json").read_text()
+        assert text.lstrip().startswith("{") and json.loads(text)["title"] == f"foxglove.{name}"
+    import vlvl.apps.mcap_log as ml
+    assert "b64decode" not in Path(ml.__file__).read_text()
+
+
+def test_channels_follow_the_output_bus_groups(callisto_log):
+    model, res, summary, _, _ = callisto_log
+    topics = {ch.topic for ch in summary.channels.values()}
+    assert {"/bus/kinematics", "/bus/mass", "/bus/tanks", "/tanksAssembly", "/dryBody", "/model"} <= topics
+    assert not {"/world", "/gimbal", "/noSuppression", "/rcsMount", "/states", "/body"} & topics
+    layout = channel_layout(res.names(), model)
+    assert ("r_0[3]", "bus.kinematics.r_0[3]") in layout["/bus/kinematics"]
+    assert ("theta1_norm[2,1]", "bus.tanks.theta1_norm[2,1]") in layout["/bus/tanks"]
+    assert ("tank[1].pendulum1.theta[1]", "tanksAssembly.tank[1].pendulum1.theta[1]") in layout["/tanksAssembly"]
+    assert ("gimbal.frame_b.r_0[1]", "gimbal.frame_b.r_0[1]") in layout["/model"]
+    # every recorded variable is in exactly one channel
+    assert sorted(n for props in layout.values() for _, n in props) == sorted(res.names())
+    # the 3-D scene is what the model declares (no vehicle constants in the logger)
+    assert [f for _, v in model.flat.visuals for f in [v.frame]] == ["body", "engine", "tank[1]", "tank[1].pendulum1",
+                                                                     "tank[2]", "tank[2].pendulum1"]
 
 
 def test_channels_schemas_and_metadata(callisto_log):
     _, res, summary, msgs, meta = callisto_log
     topics = {ch.topic: ch for ch in summary.channels.values()}
     assert "/tf" in topics and "/scene" in topics
-    assert "/body" in topics and "/tanksAssembly" in topics  # the bus-group channels are still there
+    assert "/bus/kinematics" in topics and "/tanksAssembly" in topics  # the bus-group channels are still there
     for topic, name in (("/tf", "FrameTransform"), ("/scene", "SceneUpdate")):
         ch = topics[topic]
         assert ch.message_encoding == "json"
@@ -81,7 +98,7 @@ def test_channels_schemas_and_metadata(callisto_log):
         assert json.loads(sc.data) == _vendored(name)
     for rec in ("run", "solver_stats", "parameters", "events", "scenario", "foxglove"):
         assert rec in meta
-    assert meta["foxglove"]["frames"].split(", ") == ["world", "body", "tank[1]", "tank[1].pendulum1",
+    assert meta["foxglove"]["frames"].split(", ") == ["world", "body", "engine", "tank[1]", "tank[1].pendulum1",
                                                       "tank[2]", "tank[2].pendulum1"]
     assert int(meta["run"]["rows"]) == len(res.t)
 
@@ -98,7 +115,7 @@ def test_messages_validate_against_the_official_schemas(callisto_log):
         elif ch.topic == "/scene":
             v_sc.validate(json.loads(m.data))
             n_sc += 1
-    assert n_tf == 5 * len(res.t)  # world->body, body->tank[1..2], tank[k]->pendulum1 per row
+    assert n_tf == 6 * len(res.t)  # world->body, body->engine, body->tank[1..2], tank[k]->pendulum1 per row
     assert 1 <= n_sc <= len(res.t)
     # a message that breaks the schema is caught (the check is not vacuous)
     bad = {"timestamp": {"sec": 0, "nsec": 0}, "parent_frame_id": "world", "child_frame_id": "body",
@@ -153,9 +170,11 @@ def test_scene_geometry(callisto_log):
     lt, first = scenes[0]
     assert lt == 0
     ents = {e["id"]: e for e in first["entities"]}
-    assert set(ents) == {"vehicle", "tank[1]", "tank[1].pendulum1", "tank[2]", "tank[2].pendulum1"}
-    body = ents["vehicle"]["cylinders"][0]
-    assert ents["vehicle"]["frame_id"] == "body"
+    assert set(ents) == {"body", "engine", "tank[1]", "tank[1].pendulum1", "tank[2]", "tank[2].pendulum1"}
+    body = ents["body"]["cylinders"][0]
+    assert ents["body"]["frame_id"] == "body"
+    nozzle = ents["engine"]["cylinders"][0]      # a cone hanging from the gimbal point
+    assert nozzle["pose"]["position"]["z"] < 0 and nozzle["top_scale"] == 0.0
     assert body["size"] == {"x": 1.1, "y": 1.1, "z": 13.0}
     assert body["pose"]["position"]["z"] == pytest.approx(6.5)
     from vlvl.vehicles.callisto import CALLISTO_TANKS

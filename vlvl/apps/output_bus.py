@@ -67,11 +67,12 @@ def output_bus_names(model, names=None) -> list[str]:
     return [n for n in names if (prefixes and n.startswith(prefixes)) or n in declared]
 
 
-def bus_group(name: str, model=None) -> str | None:
-    """``bus.<group>`` of an output-bus name (``bus.kinematics.r_0[1]`` -> ``bus.kinematics``)."""
-    parts = name.split(".")
-    if len(parts) < 3:
-        return parts[0] if len(parts) == 2 else None
-    if model is not None and parts[0] not in bus_ports(model):
-        return None
-    return f"{parts[0]}.{parts[1]}"
+def bus_group(name: str, model) -> tuple[str, str] | None:
+    """``(group, signal)`` of an output-bus name: ``bus.kinematics.r_0[1]`` -> ``("bus.kinematics", "r_0[1]")``,
+    ``vehicle.bus.mass.m`` -> ``("vehicle.bus.mass", "m")``; None for other names."""
+    for b in bus_ports(model):
+        if name.startswith(b + "."):
+            rest = name[len(b) + 1:]
+            group, sep, sig = rest.partition(".")
+            return (f"{b}.{group}", sig) if sep else (b, rest)
+    return None

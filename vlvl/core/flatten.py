@@ -280,8 +280,13 @@ def flatten(root: Component) -> FlatDAE:
     flat.components = {c.path: type(c).__name__ for c in comps}
     flat.warnings = []
     flat.extra_names = {}
-    # the root's bus ports (the output bus of a vehicle): FMU outputs, CSV and MCAP channels by default
-    flat.bus_ports = [n for n, c in root._ports.items() if isinstance(c, Bus)]
+    # output buses (FMU outputs, CSV and MCAP channels by default): the root's bus ports and every
+    # typed bus with groups (a vehicle's VehicleBus, also when the vehicle sits in a scenario)
+    from .connectors import _subbus_decls
+    flat.bus_ports = [conn.path for c in comps for conn in c._ports.values()
+                      if isinstance(conn, Bus) and (c is root or _subbus_decls(type(conn)))]
+    # visual shapes the components declare (``visuals()``), for 3-D playback: (component path, declaration)
+    flat.visuals = [(c.path, v) for c in comps if callable(getattr(type(c), "visuals", None)) for v in c.visuals()]
     groups, objs = _connection_sets(comps)
 
     varmap: dict[str, FlatVar] = {}

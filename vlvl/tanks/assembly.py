@@ -6,7 +6,7 @@ import numpy as np
 
 from ..core import Component, Parameter, RealInput, RealOutput
 from ..core.errors import ModelDefinitionError, ParameterError
-from .interfaces import ASSEMBLY_TANK_SIGNALS, ASSEMBLY_TOTAL_SIGNALS, TanksAssemblyContract
+from .interfaces import ASSEMBLY_TANK_SIGNALS, ASSEMBLY_TOTAL_SIGNALS, SIGNAL_DESCRIPTIONS, TanksAssemblyContract
 from .tank import Tank
 
 G0 = 9.80665
@@ -155,10 +155,10 @@ class TanksAssembly(TanksAssemblyContract):
             self.connect(self.suppressSloshing, t.suppressSloshing)
             self.connect(getattr(self.flows, f"y{k + 1}"), t.mdot)
         for name, (unit, shape) in ASSEMBLY_TOTAL_SIGNALS.items():
-            setattr(self, name, RealOutput(shape=shape, unit=unit, description=f"{name} (all tanks)"))
+            setattr(self, name, RealOutput(shape=shape, unit=unit, description=SIGNAL_DESCRIPTIONS[name]))
         for name, unit in ASSEMBLY_TANK_SIGNALS.items():
             shape = (K, 2) if name.startswith("theta") else (K, 6) if name == "I_liq" else (K,)
-            setattr(self, name, RealOutput(shape=shape, unit=unit, description=f"{name} per tank"))
+            setattr(self, name, RealOutput(shape=shape, unit=unit, description=SIGNAL_DESCRIPTIONS[name]))
         for name in list(ASSEMBLY_TOTAL_SIGNALS) + list(ASSEMBLY_TANK_SIGNALS):
             self.connect(getattr(self, name), getattr(self.bus, name))
 

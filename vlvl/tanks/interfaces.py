@@ -91,6 +91,22 @@ ASSEMBLY_TOTAL_SIGNALS = {"m_liq_total": ("kg", ()), "r_CM_liq": ("m", (3,)), "f
 ASSEMBLY_TANK_SIGNALS = {"m_liq": "kg", "fill": "m", "fillFraction": "1", "I_liq": "kg.m2",
                          **{f"theta{i}": "rad" for i in (1, 2, 3)},
                          **{f"theta{i}_norm": "1" for i in (1, 2, 3)}}
+#: Descriptions of the assembly's bus signals (frames: the assembly's frame_a, F_S on a vehicle).
+SIGNAL_DESCRIPTIONS = {
+    "m_liq_total": "Total liquid mass of all tanks",
+    "r_CM_liq": "Centre of mass of all liquid relative to frame_a, in frame_a",
+    "f_liq": "Total force of the liquid on the structure at frame_a, in frame_a",
+    "t_liq": "Total torque of the liquid on the structure about frame_a's origin, in frame_a",
+    "f_slosh": "Part of f_liq transmitted through the pendulum hinges",
+    "t_slosh": "Part of t_liq transmitted through the pendulum hinges",
+    "m_liq": "Liquid mass per tank",
+    "fill": "Fill height above the tank bottom, per tank",
+    "fillFraction": "Liquid mass over the largest tabulated mass, per tank",
+    "I_liq": "Liquid inertia about its own CoM per tank, in frame_a (I_11, I_22, I_33, I_21, I_31, I_32)",
+    **{f"theta{i}": f"Mode-{i} pendulum angles about the tank's lateral axes e1, e2 (x, y for n = z), per tank"
+       for i in (1, 2, 3)},
+    **{f"theta{i}_norm": f"Mode-{i} pendulum angles over theta_max, per tank" for i in (1, 2, 3)},
+}
 #: Bus signals of one tank (name -> unit).
 TANK_SIGNALS = {"m_liq": "kg", "fill": "m", "fillFraction": "1", "r_CM_liq": "m", "I_liq": "kg.m2", "f_liq": "N",
                 "t_liq": "N.m", "f_slosh": "N", "t_slosh": "N.m",

@@ -364,6 +364,34 @@ class Tank(TankContract):
                      "theta1", "theta2", "theta3", "theta1_norm", "theta2_norm", "theta3_norm"):
             self.connect(getattr(self, name), getattr(self.bus, name))
 
+    def visuals(self) -> list:
+        """3-D playback (:mod:`vlvl.buses.visuals`): the frame ``<name>`` at ``r_tank`` under ``body``
+        with the tank's shape when known (``Tank.cylinder``, ``sphere``, ``domed_cylinder``), and one
+        frame per pendulum at its mass (``pendulum<i>.r_m``) with a sphere scaled by its mass."""
+        from ..buses.visuals import Shape, VisualFrame
+        name = self.name or "tank"
+        digits = "".join(c for c in name if c.isdigit())
+        colors = [(0.25, 0.45, 0.95), (0.95, 0.55, 0.15), (0.30, 0.75, 0.35), (0.70, 0.35, 0.85)]
+        col = colors[(int(digits) - 1 if digits else 0) % len(colors)]
+        geo = self.__dict__.get("_shape")
+        shapes, meta, R = (), {"path": self.path}, 0.25
+        if geo is not None:
+            kind, R, H = geo
+            meta.update(radius_m=R, length_m=H, shape=kind)
+            if kind == "sphere":
+                shapes = (Shape("sphere", (2 * R,), offset=(0.0, 0.0, R), color=col + (0.4,)),)
+            elif kind == "cylinder":
+                shapes = (Shape("cylinder", (2 * R, H), color=col + (0.4,)),)
+            else:   # domed: the cylindrical section between its domes (drawn as one cylinder overall)
+                shapes = (Shape("cylinder", (2 * R, H), color=col + (0.4,)),)
+        out = [VisualFrame(name, "body", tuple(f"r_tank[{i}]" for i in (1, 2, 3)), shapes=shapes, meta=meta)]
+        for i in range(1, int(self.nSloshModes) + 1):
+            out.append(VisualFrame(f"{name}.pendulum{i}", name, tuple(f"pendulum{i}.r_m[{j}]" for j in (1, 2, 3)),
+                                   shapes=(Shape("sphere", (1.6 * R,), color=(0.9, 0.15, 0.1, 1.0),
+                                                 scale_by=f"pendulum{i}.m"),),
+                                   meta={"mass": f"pendulum{i}.m"}))
+        return out
+
     def set_load(self, m_liq: float):
         """Set the initial liquid mass (kg) of this tank (before compiling); it must lie within the
         table (from its first row, the empty residual, to its last row, full)."""
@@ -404,7 +432,9 @@ class Tank(TankContract):
         tab = {k: v for k, v in tab.items() if k != "omega"}
         kw.setdefault("g_table", g)
         kw.setdefault("zetaExponent", 0.25)     # Mikishev-Dorozhkin: zeta ~ g^-1/4
-        return cls(table=tab, nSloshModes=n_modes, m_liq_start=rho * np.pi * R ** 2 * fill0, **kw)
+        tank = cls(table=tab, nSloshModes=n_modes, m_liq_start=rho * np.pi * R ** 2 * fill0, **kw)
+        tank._shape = ("cylinder", float(R), float(height))
+        return tank
 
     @classmethod
     def sphere(cls, R, rho, fill0=None, n_modes=1, *, g=9.80665, nu=1e-6, n_table=30, fill_min=None,
@@ -454,7 +484,9 @@ class Tank(TankContract):
         m_start = float(np.clip(rho * contour.volume_below(fill0), tab["m_liq"][0], tab["m_liq"][-1]))
         kw.setdefault("g_table", g)
         kw.setdefault("zetaExponent", p)
-        return cls(table=tab, nSloshModes=int(n_modes), m_liq_start=m_start, **kw)
+        tank = cls(table=tab, nSloshModes=int(n_modes), m_liq_start=m_start, **kw)
+        tank._shape = ("sphere" if contour.kind == "sphere" else "domed", float(contour.R), float(contour.height))
+        return tank
 
     def equations(self):
         K = self.nSloshModes

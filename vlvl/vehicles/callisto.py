@@ -131,6 +131,8 @@ class Callisto(GenericVehicle):
     """
 
     DRY_BODY = CALLISTO_DRY_BODY
+    #: 3-D playback: public height and diameter; nozzle size assumed (visual only)
+    VISUAL = {"length": CALLISTO_HEIGHT, "diameter": CALLISTO_DIAMETER, "nozzle_diameter": 0.5, "nozzle_length": 0.9}
     R_GIMBAL = [0.0, 0.0, 1.2]
     R_RCS = [0.0, 0.0, 8.5]
 

@@ -162,6 +162,8 @@ class GenericVehicle(Component):
     """
 
     DRY_BODY: dict = {}
+    #: 3-D playback shapes (m, visual only): body cylinder along z_S from the base, engine nozzle cone
+    VISUAL = {"length": 5.0, "diameter": 1.0, "nozzle_diameter": 0.4, "nozzle_length": 0.5}
     R_GIMBAL = [0.0, 0.0, 0.5]
     R_RCS = [0.0, 0.0, 4.0]
 
@@ -259,6 +261,20 @@ class GenericVehicle(Component):
         for k, part in enumerate(parts, 1):
             self.massProperties.connect_part(self, k, part)
         self.massProperties.connect_to(self, self.bus)
+
+    def visuals(self) -> list:
+        """3-D playback (:mod:`vlvl.buses.visuals`): the frame ``body`` (F_S, posed by ``body.r_0`` and
+        ``body.Q``) with the body cylinder of :attr:`VISUAL`, and ``engine`` at ``r_gimbal`` (nozzle
+        cone hanging along ``-z_S``). Subsystems add their own frames under ``body``."""
+        from ..buses.visuals import Shape, VisualFrame
+        v = dict(self.VISUAL)
+        return [VisualFrame("body", "world", tuple(f"body.r_0[{i}]" for i in (1, 2, 3)),
+                            tuple(f"body.Q[{i}]" for i in (1, 2, 3, 4)),
+                            (Shape("cylinder", (v["diameter"], v["length"]), color=(0.75, 0.75, 0.78, 0.25)),),
+                            {"length_m": v["length"], "diameter_m": v["diameter"], "vehicle": type(self).__name__}),
+                VisualFrame("engine", "body", tuple(f"r_gimbal[{i}]" for i in (1, 2, 3)),
+                            shapes=(Shape("cone", (v["nozzle_diameter"], v["nozzle_length"]), direction=-1.0,
+                                          color=(0.35, 0.35, 0.38, 0.9)),))]
 
     def connect_tank_flows(self):
         """Feed the tanks assembly's mass-flow port: ``thrust`` (``massFlow="thrust"``) gets the thrust

@@ -96,8 +96,13 @@ def build_variables(model, fns, x0, reinit_states, outputs=None, param_inputs=()
     vars_: list[FmuVar] = []
     seen = set()
 
+    extra = getattr(model.flat, "extra_names", {}) or {}
+
     def unit_desc(n):
         vi = info.get(n)
+        if not vi and n in extra:      # a bus signal under another joined bus's name
+            n = extra[n]
+            vi = info.get(n)
         if not vi:
             return "", ""
         desc = vi.description or ""

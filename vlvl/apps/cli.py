@@ -297,6 +297,10 @@ _EPILOG = """commands:
   info MODEL           print a model's summary: states, events, parameters, inputs, outputs
   export-fmu MODEL OUT.fmu
                        export a model as an FMU (outputs: the vehicle's output bus)
+  linearize MODEL --out LIN.mat [--trim PRESET]
+                       trim and linearize a model; A, B, C, D for MATLAB
+  campaign SCENARIO --runs N --seed S [--workers K] [--scheduler ADDR]
+                       Monte-Carlo campaign on Dask; table, summary and plots
 
 SCENARIO and MODEL may also be your own path/to/file.py:Name (a Scenario, a component class or a
 function returning either); installed packages add theirs with the entry-point groups
@@ -368,6 +372,12 @@ def build_parser(registry: Registry | None = None) -> argparse.ArgumentParser:
     e.add_argument("--parameter-input", metavar="PATTERN", action="append",
                    help="tunable parameters to export as (discrete) inputs, e.g. dryBody.m; repeatable")
     e.set_defaults(func=_cmd_export_fmu)
+
+    from . import linearize_cmd
+    lz = linearize_cmd.add_parser(sub)
+    lz.set_defaults(func=lambda args, reg: linearize_cmd.run(args, reg, _compile))
+    from . import campaign_cmd
+    campaign_cmd.add_parser(sub)
     return p
 
 

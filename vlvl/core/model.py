@@ -8,6 +8,7 @@ built on first use for a given state selection and cached.
 """
 from __future__ import annotations
 
+import pickle
 from collections import namedtuple
 from dataclasses import dataclass, field
 
@@ -119,6 +120,15 @@ def model_find(model, pattern: str) -> list:
         return [v for n, v in infos.items() if rx.match(n)]
     return [v for n, v in infos.items() if n == pattern or n.startswith(pattern + ".") or n.startswith(pattern + "[")]
 
+def _unpickle_model(payload: bytes):
+    model = object.__new__(Model)
+    with ca.global_unpickle_context():
+        state = pickle.loads(payload)
+    model.__dict__.update(state)
+    model._integrators = {}
+    model._zsolvers = {}
+    return model
+
 
 def dm_to_numpy(dm) -> np.ndarray:
     """Dense numpy copy of a CasADi DM, without the slow Python-list path for dense matrices."""
@@ -165,6 +175,8 @@ class Model:
         self.build_counts = {"integrators": 0, "dae_functions": 0, "zsolvers": 0}
         self._codegen = codegen
         self._component_classes = dict(flat.components)
+        presets = getattr(component, "trim_presets", None)
+        self._trim_presets = dict(presets()) if callable(presets) else {}
         self._build_functions(input_expr, all_names, discrete_order)
         self.default_dummies = self._default_selection()
         return self
@@ -528,6 +540,16 @@ class Model:
         matches it as a glob (``*``, ``?``; brackets are literal); ``[]`` if none."""
         return model_find(self, pattern)
 
+    # ------------------------------------------------------------ pickling
+    def __reduce__(self):
+        """Pickle support (multiprocessing, Dask workers): the symbolic and numeric CasADi objects are
+        serialized with CasADi's pickle context; built integrators and solvers are caches and are
+        rebuilt on first use where the model is unpickled."""
+        state = {k: v for k, v in self.__dict__.items() if k not in ("_integrators", "_zsolvers")}
+        with ca.global_pickle_context():
+            payload = pickle.dumps(state, protocol=pickle.HIGHEST_PROTOCOL)
+        return _unpickle_model, (payload,)
+
     def __repr__(self):
         return f"<vlvl.Model {self.name}: {len(self.states())} states, {len(self.reduced.equations)} equations>"
 
@@ -585,6 +607,29 @@ class Model:
                          start=start, rtol=rtol, atol=atol, progress=progress, max_events=max_events,
                          event_rows=event_rows, detect_dt=detect_dt, chunk=chunk)
         return sim.run()
+
+    # ------------------------------------------------------------ trim and linearization
+    def operating_point(self, at=None, **kw):
+        """A consistent operating point (initial point, or ``res.at(t)`` of a result); see
+        :func:`vlvl.core.linearize.operating_point`."""
+        from .linearize import operating_point
+        return operating_point(self, at, **kw)
+
+    def trim(self, free, targets=None, **kw):
+        """Equilibrium or steady operating point by Newton on the reduced DAE; see
+        :func:`vlvl.core.linearize.trim`. ``free`` may name a preset (:meth:`trim_presets`)."""
+        from .linearize import trim
+        return trim(self, free, targets, **kw)
+
+    def trim_presets(self) -> dict:
+        """Named trim problems of the root component (name -> dict of free, targets, description)."""
+        return {k: dict(v) for k, v in self._trim_presets.items()}
+
+    def linearize(self, at=None, *, inputs=None, outputs=None, **kw):
+        """Exact (A, B, C, D) at an operating point by automatic differentiation; see
+        :func:`vlvl.core.linearize.linearize`."""
+        from .linearize import linearize
+        return linearize(self, at, inputs=inputs, outputs=outputs, **kw)
 
     def export_fmu(self, path, fmi_version: str = "2.0", kind: str = "cs", **options):
         """Export a self-contained FMI 2.0 FMU (``kind`` "cs", "me" or "both"); see docs/simulink.md.

@@ -116,7 +116,7 @@ def export_fmu(model, path, fmi_version: str = "2.0", kind: str = "cs", *, model
     get/set is not provided.
     """
     if str(fmi_version) not in ("2", "2.0"):
-        raise FmuExportError(f"FMI {fmi_version} export is not implemented; only FMI 2.0 (fmi_version='2.0')")
+        raise FmuExportError(f"FMI version {fmi_version} export is not implemented; only FMI 2.0 (fmi_version='2.0')")
     kind = str(kind).lower()
     if kind not in ("cs", "me", "both"):
         raise FmuExportError(f"kind must be 'cs', 'me' or 'both', not {kind!r}")

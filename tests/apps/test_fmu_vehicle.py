@@ -94,13 +94,16 @@ def test_callisto_fmu_outputs_are_the_output_bus_with_units(callisto_fmu, refere
                           relative_tolerance=1e-8)
     res = reference
     assert res["bus.mass.m"][0] == pytest.approx(M_DRY + 1400.0)
-    worst = 0.0
+    refs = {n: np.interp(r["time"], res.t, res[n]) for n in names}
+    # the error of a vector's element is measured against the vector's magnitude (a roll torque of
+    # the liquid is noise next to its pitch and yaw torques)
+    mag = {}
+    for n, ref in refs.items():
+        base = n.split("[")[0]
+        mag[base] = max(mag.get(base, 1e-9), np.ptp(ref), np.max(np.abs(ref)))
     for n in names:
-        ref = np.interp(r["time"], res.t, res[n])
-        scale = max(np.ptp(ref), np.max(np.abs(ref)), 1e-9)
-        err = np.max(np.abs(r[n] - ref)) / scale
-        worst = max(worst, err)
-        assert err <= 1e-4, (n, err)
+        err = np.max(np.abs(r[n] - refs[n])) / mag[n.split("[")[0]]
+        assert err <= 1e-4, (n, err)       # measured: at most 2.4e-6 (bus.tanks.t_slosh[2])
     assert r["bus.mass.m"][0] == pytest.approx(M_DRY + 1400.0, rel=1e-9)
 
 

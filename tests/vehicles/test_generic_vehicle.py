@@ -222,11 +222,11 @@ def test_dotted_access_on_models(generic_model):
 def test_one_gravity_setting_with_planet_presets():
     from vlvl.vehicles.generic_vehicle import GRAVITY_PRESETS
     model = vlvl.compile(GenericVehicle(gravity="moon", r_0_start=[0.0, 0.0, 100.0]))
-    assert model.parameters()["g"] == GRAVITY_PRESETS["moon"] == 1.62
+    assert model.parameters()["world.g"] == GRAVITY_PRESETS["moon"] == 1.62
     res = model.simulate(t_end=2.0, dt_out=0.5, inputs=_inputs())
     assert np.allclose(res["body.r_0[3]"], 100.0 - 0.5 * 1.62 * res.t ** 2, rtol=0, atol=1e-9)
     # tunable without recompiling: Mars
-    res = model.simulate(t_end=2.0, dt_out=0.5, inputs=_inputs(), params={"g": GRAVITY_PRESETS["mars"]})
+    res = model.simulate(t_end=2.0, dt_out=0.5, inputs=_inputs(), params={"world.g": GRAVITY_PRESETS["mars"]})
     assert np.allclose(res["body.r_0[3]"], 100.0 - 0.5 * 3.71 * res.t ** 2, rtol=0, atol=1e-9)
     # hovering: thrust = m g gives zero sensed-acceleration error and no motion
     m = model.parameters()["dryBody.m"]
@@ -235,7 +235,7 @@ def test_one_gravity_setting_with_planet_presets():
     assert res["bus.kinematics.a[3]"][-1] == pytest.approx(1.62)
     with pytest.raises(vlvl.VlvlError, match=r"gravity = 'pluto': unknown preset; choose one of earth, moon, mars"):
         GenericVehicle(gravity="pluto")
-    assert Callisto(gravity="Mars").parameter_value("g") == 3.71
+    assert Callisto(gravity="Mars").world.parameter_value("g") == 3.71
 
 
 def test_callisto_propellant_load_argument():

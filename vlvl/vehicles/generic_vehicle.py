@@ -137,13 +137,13 @@ class GenericVehicle(Component):
         Initial Euler angles 3-2-1 ``{psi, theta, phi}`` (same convention as ``bus.kinematics.euler``).
     w_0_start : rad/s (structural)
         Initial angular velocity, resolved in world.
-    g : m/s2
-        Gravity of the environment (tunable: ``params={"g": 1.62}``); the constructor keyword
-        ``gravity`` takes a preset of :data:`GRAVITY_PRESETS` (``"earth"``, ``"moon"``, ``"mars"``)
-        or m/s2. It is the only gravity setting: the world applies it to every mass, and the slosh
-        analogs take their restoring acceleration (pendulum frequency and damping) from the axial
-        acceleration they actually feel, so nothing else needs it (the ``g0`` of ``Isp`` is the
-        standard gravity by definition).
+    gravity : str or float (constructor keyword)
+        The one gravity setting: a preset of :data:`GRAVITY_PRESETS` (``"earth"``, default, ``"moon"``,
+        ``"mars"``) or m/s2, the value of the environment's ``world.g`` (tunable at simulate time:
+        ``params={"world.g": 1.62}``). The world applies it to every mass, and the slosh analogs take
+        their restoring acceleration (pendulum frequency and damping) from the axial acceleration
+        they actually feel, so nothing else needs it (the ``g0`` of ``Isp`` is the standard gravity
+        by definition).
     suppressSloshingInput : bool (structural)
         Expose ``suppressSloshing`` as a top-level input.
     dryBody : dict (constructor keyword)
@@ -187,20 +187,15 @@ class GenericVehicle(Component):
     v_0_start = Parameter(ZERO3, structural=True, description="Initial velocity of F_S (world)")
     angles_start = Parameter(ZERO3, structural=True, description="Initial Euler angles 3-2-1 {psi, theta, phi}")
     w_0_start = Parameter(ZERO3, structural=True, description="Initial angular velocity (world)")
-    g = Parameter(GRAVITY_PRESETS["earth"], unit="m/s2", min=0.0,
-                  description="Gravity acceleration of the environment (world.g), along -z_W")
     suppressSloshingInput = Parameter(False, structural=True,  # noqa: N815
                                       description="Expose suppressSloshing as an input")
 
     def __init__(self, dryBody=None, gravity=None, **kw):  # noqa: N803
-        if gravity is not None:
-            if "g" in kw and float(kw["g"]) != gravity_value(gravity):
-                raise ParameterError(f"{type(self).__name__}: gravity={gravity!r} contradicts g={kw['g']!r}")
-            kw["g"] = gravity_value(gravity)
+        g = GRAVITY_PRESETS["earth"] if gravity is None else gravity_value(gravity)
         kw.setdefault("r_gimbal", list(self.R_GIMBAL))
         kw.setdefault("r_rcs", list(self.R_RCS))
         super().__init__(**kw)
-        self.world = World(n=[0.0, 0.0, -1.0], g=self.g)
+        self.world = World(n=[0.0, 0.0, -1.0], g=g)
         self.body = Body(free=True, m=0.0, r_CM=ZERO3, I_11=0.0, I_22=0.0, I_33=0.0,
                          r_0_start=list(self.r_0_start), v_0_start=list(self.v_0_start),
                          angles_start=list(self.angles_start), sequence_start=(3, 2, 1),

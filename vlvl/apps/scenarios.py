@@ -126,7 +126,7 @@ BUILTIN_MODELS: dict[str, Callable[[], Any]] = {
     "oscillator": Oscillator,
 }
 
-PROVIDERS: tuple[str, ...] = ("vlvl.vehicles.scenarios",)
+PROVIDERS: tuple[str, ...] = ("vlvl.vehicles.scenarios", "vlvl.vehicles.scenarios_tvc_bench")
 #: entry-point groups of installed packages (see the module docstring)
 ENTRY_POINT_GROUPS = {"scenarios": "vlvl.scenarios", "models": "vlvl.models"}
 

@@ -2,10 +2,11 @@
 from __future__ import annotations
 
 import casadi as ca
+import numpy as np
 
 from ..core import Component, Parameter, RealInput, RealOutput
 from ..core.errors import ModelDefinitionError, ParameterError
-from .interfaces import ASSEMBLY_TANK_SIGNALS, ASSEMBLY_TOTAL_SIGNALS, TanksAssemblyContract
+from .interfaces import ASSEMBLY_TANK_SIGNALS, ASSEMBLY_TOTAL_SIGNALS, SIGNAL_DESCRIPTIONS, TanksAssemblyContract
 from .tank import Tank
 
 G0 = 9.80665
@@ -89,8 +90,9 @@ class TanksAssembly(TanksAssemblyContract):
         With ``massFlow="thrust"``: engine thrust, flow ``|thrust| / (Isp g0)`` split by ``mixtureRatio``.
     bus : Bus
         Totals ``m_liq_total``, ``r_CM_liq``, ``f_liq``, ``t_liq``, ``f_slosh``, ``t_slosh`` and per tank
-        ``m_liq``, ``fill``, ``fillFraction`` (nTanks), ``theta1..3``, ``theta1_norm..3`` (nTanks x 2);
-        the same names as RealOutputs of the assembly.
+        ``m_liq``, ``fill``, ``fillFraction`` (nTanks), ``I_liq`` (nTanks x 6, each tank's liquid about
+        its own CoM), ``theta1..3``, ``theta1_norm..3`` (nTanks x 2); the same names as RealOutputs of
+        the assembly.
     Parameters
     ----------
     tanks : list of Tank
@@ -101,6 +103,10 @@ class TanksAssembly(TanksAssemblyContract):
     Isp : s
     mixtureRatio : 1
         Oxidizer over fuel mass flow.
+    load : list of kg (constructor keyword)
+        Initial liquid mass of each tank (the propellant load), within each tank's table;
+        default: each tank's own ``m_liq_start``. At simulate time the same is an ordinary start
+        override, ``start={"tanksAssembly.tank[1].tables.m_liq": 900.0}``.
     """
 
     partial = False
@@ -109,7 +115,7 @@ class TanksAssembly(TanksAssemblyContract):
     Isp = Parameter(300.0, unit="s", min=0.0, min_exclusive=True, description="Specific impulse")
     mixtureRatio = Parameter(3.5, unit="1", min=0.0, description="Oxidizer to fuel mass flow ratio")  # noqa: N815
 
-    def __init__(self, tanks=None, **kw):
+    def __init__(self, tanks=None, load=None, **kw):
         tanks = list(tanks or [])
         if not tanks or not all(isinstance(t, Tank) for t in tanks):
             raise ModelDefinitionError("TanksAssembly: tanks must be a non-empty list of Tank instances "
@@ -130,6 +136,12 @@ class TanksAssembly(TanksAssemblyContract):
         if "mono" in kinds and len(set(kinds)) > 1:
             raise ParameterError(f"TanksAssembly: 'mono' tanks cannot be mixed with oxidizer/fuel tanks, got {kinds}")
         self.tank = tanks
+        if load is not None:
+            loads = list(np.atleast_1d(np.asarray(load, dtype=float)))
+            if len(loads) != K:
+                raise ParameterError(f"TanksAssembly: load gives {len(loads)} masses for {K} tanks")
+            for t, m in zip(self.tank, loads):
+                t.set_load(m)
         self.flows = MassFlowDistribution(nTanks=K, massFlow=self.massFlow, propellant=kinds, Isp=self.Isp,
                                           mixtureRatio=self.mixtureRatio)
         if self.massFlow == "input":
@@ -143,12 +155,16 @@ class TanksAssembly(TanksAssemblyContract):
             self.connect(self.suppressSloshing, t.suppressSloshing)
             self.connect(getattr(self.flows, f"y{k + 1}"), t.mdot)
         for name, (unit, shape) in ASSEMBLY_TOTAL_SIGNALS.items():
-            setattr(self, name, RealOutput(shape=shape, unit=unit, description=f"{name} (all tanks)"))
+            setattr(self, name, RealOutput(shape=shape, unit=unit, description=SIGNAL_DESCRIPTIONS[name]))
         for name, unit in ASSEMBLY_TANK_SIGNALS.items():
-            shape = (K, 2) if name.startswith("theta") else (K,)
-            setattr(self, name, RealOutput(shape=shape, unit=unit, description=f"{name} per tank"))
+            shape = (K, 2) if name.startswith("theta") else (K, 6) if name == "I_liq" else (K,)
+            setattr(self, name, RealOutput(shape=shape, unit=unit, description=SIGNAL_DESCRIPTIONS[name]))
         for name in list(ASSEMBLY_TOTAL_SIGNALS) + list(ASSEMBLY_TANK_SIGNALS):
             self.connect(getattr(self, name), getattr(self.bus, name))
+
+    def mass_parts(self) -> list:
+        """One mass part per tank: its liquid (``tank[k].m_liq``, ``r_CM_liq``, ``I_liq``)."""
+        return [p for t in self.tank for p in t.mass_parts()]
 
     def equations(self):
         tanks = list(self.tank)
@@ -159,6 +175,7 @@ class TanksAssembly(TanksAssemblyContract):
             self.eq(getattr(self, name), sum((getattr(t, name) for t in tanks), ca.SX.zeros(3)))
         for name in ("m_liq", "fill", "fillFraction"):
             self.eq(getattr(self, name), ca.vertcat(*[getattr(t, name) for t in tanks]))
+        self.eq(self.I_liq, ca.horzcat(*[t.I_liq for t in tanks]).T)
         for i in (1, 2, 3):
             for suffix in ("", "_norm"):
                 name = f"theta{i}{suffix}"

@@ -24,6 +24,7 @@ from __future__ import annotations
 import casadi as ca
 import numpy as np
 
+from ..buses.mass_properties import MassPart, inertia_matrix, inertia_vector, point_inertia
 from ..core import Boolean, Component, Parameter, RealInput, RealOutput, Start, Variable
 from ..core.errors import ParameterError
 from ..multibody import CustomBody, FixedTranslation
@@ -265,6 +266,10 @@ class Tank(TankContract):
         Pendulum angles about e1, e2 (zero for absent modes); theta{i}_norm = theta{i} / theta_max.
     r_CM_liq : RealOutput (m, 3)
         Centre of mass of all the liquid (pendulum masses where they are) relative to frame_a.
+    I_liq : RealOutput (kg.m2, 6)
+        Inertia of all the liquid about ``r_CM_liq``, resolved in frame_a: the rigid part's tabulated
+        ``I0`` about its own CoM plus the parallel-axis terms of the rigid mass ``m0`` and of every
+        pendulum mass where it is (what the multibody model carries), ``{I_11, I_22, I_33, I_21, I_31, I_32}``.
     f_liq, t_liq : RealOutput (N, N.m; 3)
         Load of all the liquid on the structure at frame_a (torque about its origin), in frame_a.
     f_slosh, t_slosh : RealOutput (N, N.m; 3)
@@ -295,6 +300,16 @@ class Tank(TankContract):
         Validity limit of the pendulum angles (normalization of ``theta{i}_norm``).
     tSuppress : s
         Settling time of the pendula when ``suppressSloshing`` is set (see :class:`Pendulum`).
+    g_table : m/s2
+        Axial acceleration for which the table's ``zeta`` were computed.
+    zetaExponent : 1 (structural)
+        The pendula scale their damping ratio with the axial acceleration they feel,
+        ``zeta (g_table / a)^zetaExponent`` (0: the table's ``zeta`` as is). The frequencies always
+        follow the actual acceleration (``omega = sqrt(a / l)``): the tabulated arm lengths
+        ``l = g / omega^2`` do not depend on ``g``. ``Tank.cylinder`` / ``Tank.sphere`` set both.
+
+    Initial liquid mass: ``m_liq_start`` (construction), :meth:`set_load`, or at simulate time the
+    ordinary start override ``start={"<tank path>.tables.m_liq": kg}`` (any value within the table).
     """
 
     partial = False
@@ -308,6 +323,8 @@ class Tank(TankContract):
     theta2_norm = RealOutput(shape=(2,), unit="1", description="theta2 / theta_max")
     theta3_norm = RealOutput(shape=(2,), unit="1", description="theta3 / theta_max")
     r_CM_liq = RealOutput(shape=(3,), unit="m", description="Liquid centre of mass relative to frame_a, in frame_a")
+    I_liq = RealOutput(shape=(6,), unit="kg.m2", description="Liquid inertia about its own CoM, in frame_a "
+                                                             "(I_11, I_22, I_33, I_21, I_31, I_32)")
     f_liq = RealOutput(shape=(3,), unit="N", description="Liquid force on the structure at frame_a, in frame_a")
     t_liq = RealOutput(shape=(3,), unit="N.m", description="Liquid torque on the structure about frame_a")
     f_slosh = RealOutput(shape=(3,), unit="N", description="Pendulum hinge force on the structure, in frame_a")
@@ -320,6 +337,10 @@ class Tank(TankContract):
     w_start = Parameter(None, structural=True, description="Initial pendulum rates (nSloshModes x 2)")
     theta_max = Parameter(0.35, unit="rad", min=0.0, min_exclusive=True, description="Validity limit of the pendulum angles")
     tSuppress = Parameter(1.0, unit="s", min=0.0, min_exclusive=True, description="Settling time of the sloshing suppression")  # noqa: N815
+    g_table = Parameter(9.80665, unit="m/s2", min=0.0, min_exclusive=True,
+                        description="Axial acceleration the table's damping ratios were computed for")
+    zetaExponent = Parameter(0.0, structural=True,  # noqa: N815
+                             description="Damping ratio scales as (g_table / a_axial)^zetaExponent")
 
     def __init__(self, **kw):
         super().__init__(**kw)
@@ -345,16 +366,61 @@ class Tank(TankContract):
         self.connect(self.tables.r_CM0, self.liquid.r_CM)
         self.connect(self.tables.I0, self.liquid.I)
         for i in range(1, K + 1):
-            p = Pendulum(n=list(n), theta_start=list(th0[i - 1]), w_start=list(w0[i - 1]), tSuppress=self.tSuppress)
+            p = Pendulum(n=list(n), theta_start=list(th0[i - 1]), w_start=list(w0[i - 1]), tSuppress=self.tSuppress,
+                         zetaExponent=float(self.zetaExponent), g_ref=self.g_table)
             setattr(self, f"pendulum{i}", p)
             self.connect(self.mount.frame_b, p.frame_a)
             for name in ("h", "h_d", "l", "l_d", "m", "zeta"):
                 base, _, d = name.partition("_")
                 self.connect(getattr(self.tables, f"{base}{i}" + (f"_{d}" if d else "")), getattr(p, name))
             self.connect(self.suppressSloshing, p.suppressSloshing)
-        for name in ("m_liq", "fill", "fillFraction", "r_CM_liq", "f_liq", "t_liq", "f_slosh", "t_slosh",
+        for name in ("m_liq", "fill", "fillFraction", "r_CM_liq", "I_liq", "f_liq", "t_liq", "f_slosh", "t_slosh",
                      "theta1", "theta2", "theta3", "theta1_norm", "theta2_norm", "theta3_norm"):
             self.connect(getattr(self, name), getattr(self.bus, name))
+
+    def visuals(self) -> list:
+        """3-D playback (:mod:`vlvl.buses.visuals`): the frame ``<name>`` at ``r_tank`` under ``body``
+        with the tank's shape when known (``Tank.cylinder``, ``sphere``, ``domed_cylinder``), and one
+        frame per pendulum at its mass (``pendulum<i>.r_m``) with a sphere scaled by its mass."""
+        from ..buses.visuals import Shape, VisualFrame
+        name = self.name or "tank"
+        digits = "".join(c for c in name if c.isdigit())
+        colors = [(0.25, 0.45, 0.95), (0.95, 0.55, 0.15), (0.30, 0.75, 0.35), (0.70, 0.35, 0.85)]
+        col = colors[(int(digits) - 1 if digits else 0) % len(colors)]
+        geo = self.__dict__.get("_shape")
+        shapes, meta, R = (), {"path": self.path}, 0.25
+        if geo is not None:
+            kind, R, H = geo
+            meta.update(radius_m=R, length_m=H, shape=kind)
+            if kind == "sphere":
+                shapes = (Shape("sphere", (2 * R,), offset=(0.0, 0.0, R), color=col + (0.4,)),)
+            elif kind == "cylinder":
+                shapes = (Shape("cylinder", (2 * R, H), color=col + (0.4,)),)
+            else:   # domed: the cylindrical section between its domes (drawn as one cylinder overall)
+                shapes = (Shape("cylinder", (2 * R, H), color=col + (0.4,)),)
+        out = [VisualFrame(name, "body", tuple(f"r_tank[{i}]" for i in (1, 2, 3)), shapes=shapes, meta=meta)]
+        for i in range(1, int(self.nSloshModes) + 1):
+            out.append(VisualFrame(f"{name}.pendulum{i}", name, tuple(f"pendulum{i}.r_m[{j}]" for j in (1, 2, 3)),
+                                   shapes=(Shape("sphere", (1.6 * R,), color=(0.9, 0.15, 0.1, 1.0),
+                                                 scale_by=f"pendulum{i}.m"),),
+                                   meta={"mass": f"pendulum{i}.m"}))
+        return out
+
+    def set_load(self, m_liq: float):
+        """Set the initial liquid mass (kg) of this tank (before compiling); it must lie within the
+        table (from its first row, the empty residual, to its last row, full)."""
+        tab = self._table
+        x = float(m_liq)
+        lo, hi = float(tab["m_liq"][0]), float(tab["m_liq"][-1])
+        if not lo <= x <= hi * (1 + 1e-12):
+            raise ParameterError(f"{self._path_or_class()}: load {x:g} kg is outside the tank's table "
+                                 f"[{lo:g}, {hi:g}] kg (empty residual .. full)")
+        self.tables._param_values["m_liq_start"] = x
+        self.tables._starts["m_liq"] = Start(x, fixed=True)
+
+    def mass_parts(self) -> list:
+        """This tank's liquid as one mass part (:mod:`vlvl.buses.mass_properties`)."""
+        return [MassPart(self.path or "tank", self.m_liq, self.r_CM_liq, self.I_liq)]
 
     @property
     def pendula(self) -> list:
@@ -384,7 +450,63 @@ class Tank(TankContract):
         fills = np.geomspace(fill_min, height, int(n_table))
         tab = cylinder_tank_table(R, fills, rho, g=g, nu=nu, n_modes=n_modes)
         tab = {k: v for k, v in tab.items() if k != "omega"}
-        return cls(table=tab, nSloshModes=n_modes, m_liq_start=rho * np.pi * R ** 2 * fill0, **kw)
+        kw.setdefault("g_table", g)
+        kw.setdefault("zetaExponent", 0.25)     # Mikishev-Dorozhkin: zeta ~ g^-1/4
+        tank = cls(table=tab, nSloshModes=n_modes, m_liq_start=rho * np.pi * R ** 2 * fill0, **kw)
+        tank._shape = ("cylinder", float(R), float(height))
+        return tank
+
+    @classmethod
+    def sphere(cls, R, rho, fill0=None, n_modes=1, *, g=9.80665, nu=1e-6, n_table=30, fill_min=None,
+               fill_max=None, **kw) -> "Tank":
+        """Spherical tank of radius ``R`` (m), liquid density ``rho`` (kg/m3), filled to the height
+        ``fill0`` (m above the bottom pole, default ``fill_max``), ``n_modes`` pendula from the
+        potential-flow table of :mod:`~vlvl.tanks.axisymmetric_slosh` (hinge at the sphere centre at every
+        fill level; damping from the Mikishev-Dorozhkin sphere correlation at ``g`` and ``nu``, scaled
+        with the felt acceleration as ``g^-0.18``) on ``n_table`` fill heights from ``fill_min``
+        (default ``0.05 R``) to ``fill_max`` (default ``1.9 R``: above it the free surface vanishes
+        and so does the slosh mode)."""
+        from .axisymmetric_slosh import ZETA_EXPONENT, sphere_contour
+        return cls._axisymmetric(sphere_contour(R), rho, fill0, n_modes, g, nu, n_table,
+                                 0.05 * R if fill_min is None else fill_min,
+                                 1.9 * R if fill_max is None else fill_max, ZETA_EXPONENT["sphere"], "Tank.sphere", kw)
+
+    @classmethod
+    def domed_cylinder(cls, R, length, rho, fill0=None, n_modes=1, *, dome=None, g=9.80665, nu=1e-6, n_table=30,
+                       fill_min=None, fill_max=None, **kw) -> "Tank":
+        """Upright cylinder of radius ``R`` with a cylindrical section ``length`` long between two elliptic
+        domes of height ``dome`` (default ``R``: hemispheres), the fill height measured from the bottom
+        pole; analog from :mod:`~vlvl.tanks.axisymmetric_slosh` (damping: the cylinder correlation with the
+        liquid depth, an assumption) on ``n_table`` fills from ``fill_min`` (default a tenth of the bottom
+        dome, or ``0.05 R``) to ``fill_max`` (default 95 % into the top dome)."""
+        from .axisymmetric_slosh import ZETA_EXPONENT, domed_cylinder_contour
+        c = domed_cylinder_contour(R, length, dome)
+        lo = (0.1 * c.dome if c.dome > 0 else 0.05 * R) if fill_min is None else fill_min
+        hi = (c.height - 0.05 * c.dome if c.dome > 0 else 0.999 * c.height) if fill_max is None else fill_max
+        return cls._axisymmetric(c, rho, fill0, n_modes, g, nu, n_table, lo, hi, ZETA_EXPONENT["cylinder"],
+                                 "Tank.domed_cylinder", kw)
+
+    @classmethod
+    def _axisymmetric(cls, contour, rho, fill0, n_modes, g, nu, n_table, fill_min, fill_max, p, where, kw):
+        from .axisymmetric_slosh import axisymmetric_tank_table
+        fill_min, fill_max = float(fill_min), float(fill_max)
+        if not 0 < fill_min < fill_max < contour.height:
+            raise ParameterError(f"{where}: need 0 < fill_min ({fill_min}) < fill_max ({fill_max}) < tank height "
+                                 f"({contour.height}) m")
+        fill0 = fill_max if fill0 is None else float(fill0)
+        if not fill_min <= fill0 <= fill_max:
+            raise ParameterError(f"{where}: fill0 = {fill0} m must be within [{fill_min}, {fill_max}] m")
+        fills = np.linspace(fill_min, fill_max, int(n_table))
+        tab = axisymmetric_tank_table(contour, fills, rho, g=g, nu=nu, n_modes=max(int(n_modes), 1))
+        if int(n_modes) == 0:
+            tab = {k: (v[:0] if k in ("m", "h", "l", "zeta", "omega") else v) for k, v in tab.items()}
+        tab = {k: v for k, v in tab.items() if k != "omega"}
+        m_start = float(np.clip(rho * contour.volume_below(fill0), tab["m_liq"][0], tab["m_liq"][-1]))
+        kw.setdefault("g_table", g)
+        kw.setdefault("zetaExponent", p)
+        tank = cls(table=tab, nSloshModes=int(n_modes), m_liq_start=m_start, **kw)
+        tank._shape = ("sphere" if contour.kind == "sphere" else "domed", float(contour.R), float(contour.height))
+        return tank
 
     def equations(self):
         K = self.nSloshModes
@@ -407,6 +529,11 @@ class Tank(TankContract):
             f_s = f_s + p.f_slosh
             t_s = t_s + p.t_slosh + ca.cross(r, p.f_slosh)
         self.eq(self.r_CM_liq, first / tb.m_liq)
+        rc = self.r_CM_liq
+        I_liq = inertia_matrix(tb.I0) + point_inertia(tb.m0, r + n * tb.h0 - rc)
+        for p in self.pendula:
+            I_liq = I_liq + point_inertia(p.m, r + p.r_m - rc)
+        self.eq(self.I_liq, inertia_vector(I_liq), "liquid inertia about its own CoM")
         self.eq(self.f_slosh, f_s)
         self.eq(self.t_slosh, t_s)
         self.eq(self.f_liq, -self.frame_a.f)

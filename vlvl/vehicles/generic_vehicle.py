@@ -12,17 +12,37 @@ import casadi as ca
 import numpy as np
 
 from ..blocks.sources import BooleanConstant
-from ..buses import MassPropertiesAggregator, VehicleBus, VehicleStateSensor
+from ..buses import MassPropertiesAggregator, VehicleBus, VehicleStateSensor, collect_mass_parts
 from ..core import BooleanInput, Component, Parameter, Port, RealInput, RealOutput, Slot
 from ..core.component import _collect
 from ..core.errors import ModelDefinitionError, ParameterError
-from ..multibody import Body, FixedTranslation, VectorConstant, World
+from ..multibody import Body, FixedTranslation, World
 from ..multibody.frames import Frame_b
 from ..tanks.interfaces import NoTanks, TanksAssemblyContract
 from .dry_body import DryBody
 from .interfaces import ContactContract, LegsContract, NoContact, NoLegs, NoTvc, TvcContract
 
 ZERO3 = [0.0, 0.0, 0.0]
+#: Surface gravity presets (m/s2) of ``GenericVehicle(gravity=...)``: standard gravity, and the
+#: NASA planetary fact sheet values of the Moon and Mars.
+GRAVITY_PRESETS = {"earth": 9.80665, "moon": 1.62, "mars": 3.71}
+
+
+def gravity_value(gravity) -> float:
+    """m/s2 of a preset name (``"earth"``, ``"moon"``, ``"mars"``, any case) or a positive number."""
+    if isinstance(gravity, str):
+        key = gravity.strip().lower()
+        if key not in GRAVITY_PRESETS:
+            raise ParameterError(f"gravity = {gravity!r}: unknown preset; choose one of {', '.join(GRAVITY_PRESETS)} "
+                                 f"or give m/s2")
+        return GRAVITY_PRESETS[key]
+    try:
+        g = float(gravity)
+    except (TypeError, ValueError):
+        raise ParameterError(f"gravity = {gravity!r}: give a preset name or m/s2") from None
+    if not (g >= 0.0 and g < float("inf")):
+        raise ParameterError(f"gravity = {gravity!r} m/s2 must be finite and >= 0")
+    return g
 
 
 class FrameForce(Component):
@@ -133,6 +153,13 @@ class GenericVehicle(Component):
         Initial Euler angles 3-2-1 ``{psi, theta, phi}`` (same convention as ``bus.kinematics.euler``).
     w_0_start : rad/s (structural)
         Initial angular velocity, resolved in world.
+    gravity : str or float (constructor keyword)
+        The one gravity setting: a preset of :data:`GRAVITY_PRESETS` (``"earth"``, default, ``"moon"``,
+        ``"mars"``) or m/s2, the value of the environment's ``world.g`` (tunable at simulate time:
+        ``params={"world.g": 1.62}``). The world applies it to every mass, and the slosh analogs take
+        their restoring acceleration (pendulum frequency and damping) from the axial acceleration
+        they actually feel, so nothing else needs it (the ``g0`` of ``Isp`` is the standard gravity
+        by definition).
     suppressSloshingInput : bool (structural)
         Expose ``suppressSloshing`` as a top-level input.
     dryBody : dict (constructor keyword)
@@ -144,9 +171,10 @@ class GenericVehicle(Component):
 
     Output bus
     ----------
-    ``bus.kinematics.*``, ``bus.mass.*`` (dry + liquid + legs; the liquid is counted as a point mass
-    at its centre of mass because the tanks bus carries no liquid inertia; the legs with their
-    current mass properties from ``legsAssembly.bus.m_legs``, ``r_CM_legs``, ``I_legs``), ``bus.tanks.*`` (the tanks
+    ``bus.kinematics.*``, ``bus.mass.*`` (the sum of every mass part: the dry body, each tank's liquid
+    with its own inertia about its own CoM, the legs (their current totals), the engine when the TVC moves it, and what
+    other variants report;
+    component ``massProperties``, :mod:`vlvl.buses.mass_properties`), ``bus.tanks.*`` (the tanks
     assembly's bus), ``bus.tvc.*``, ``bus.legs.*``, ``bus.contact.*``. Signals written by a subsystem
     into its own bus are recorded under the subsystem's name (``tanksAssembly.bus.theta1_norm[2,1]``);
     scalar ones also as ``bus.tanks.<name>`` (the core records no vehicle-bus alias for vector
@@ -154,6 +182,8 @@ class GenericVehicle(Component):
     """
 
     DRY_BODY: dict = {}
+    #: 3-D playback shapes (m, visual only): body cylinder along z_S from the base, engine nozzle cone
+    VISUAL = {"length": 5.0, "diameter": 1.0, "nozzle_diameter": 0.4, "nozzle_length": 0.5}
     R_GIMBAL = [0.0, 0.0, 0.5]
     R_RCS = [0.0, 0.0, 4.0]
 
@@ -180,11 +210,12 @@ class GenericVehicle(Component):
     suppressSloshingInput = Parameter(False, structural=True,  # noqa: N815
                                       description="Expose suppressSloshing as an input")
 
-    def __init__(self, dryBody=None, ground=None, **kw):  # noqa: N803
+    def __init__(self, dryBody=None, ground=None, gravity=None, **kw):  # noqa: N803
+        g = GRAVITY_PRESETS["earth"] if gravity is None else gravity_value(gravity)
         kw.setdefault("r_gimbal", list(self.R_GIMBAL))
         kw.setdefault("r_rcs", list(self.R_RCS))
         super().__init__(**kw)
-        self.world = World(n=[0.0, 0.0, -1.0])
+        self.world = World(n=[0.0, 0.0, -1.0], g=g)
         self.body = Body(free=True, m=0.0, r_CM=ZERO3, I_11=0.0, I_22=0.0, I_33=0.0,
                          r_0_start=list(self.r_0_start), v_0_start=list(self.v_0_start),
                          angles_start=list(self.angles_start), sequence_start=(3, 2, 1),
@@ -197,9 +228,6 @@ class GenericVehicle(Component):
         self.rcsMount = FixedTranslation(r=self.r_rcs)
         self.rcs = FrameForce(withTorque=True)
         self.states = VehicleStateSensor(quaternionFromFrame=False)
-        # dry structure, liquid, legs, and the engine when the TVC moves it
-        self.massProperties = MassPropertiesAggregator(nParts=4 if self.tvc_carries_engine() else 3)
-        self.liquidInertia = VectorConstant(k=[0.0] * 6)
 
         F_S = self.body.frame_a
         self.connect(F_S, self.dryBody.frame_a, self.tanksAssembly.frame_a, self.legsAssembly.frame_struct,
@@ -229,23 +257,11 @@ class GenericVehicle(Component):
         self.connect_tank_flows()
         # output bus
         self.states.connect_to(self, self.bus)
-        self.massProperties.connect_to(self, self.bus)
         self.connect(self.tanksAssembly.bus, self.bus.tanks)
         self.connect(self.tvc.bus, self.bus.tvc)
         self.connect(self.legsAssembly.bus, self.bus.legs)
         self.connect(self.contact.bus, self.bus.contact)
-        mp = self.massProperties
-        self.connect(self.dryBody.mass, mp.m_1)
-        self.connect(self.dryBody.centreOfMass, mp.r_CM_1)
-        self.connect(self.dryBody.inertia, mp.I_1)
-        self.connect(self.tanksAssembly.bus.m_liq_total, mp.m_2)
-        self.connect(self.tanksAssembly.bus.r_CM_liq, mp.r_CM_2)
-        self.connect(self.liquidInertia.y, mp.I_2)
-        self.connect(self.legsAssembly.bus.m_legs, mp.m_3)
-        self.connect(self.legsAssembly.bus.r_CM_legs, mp.r_CM_3)
-        self.connect(self.legsAssembly.bus.I_legs, mp.I_3)
-        if self.tvc_carries_engine():
-            self.connect_tvc_engine_mass()
+        self.connect_mass_properties()
 
     # ------------------------------------------------------------------ TVC engine mass
     def tvc_carries_engine(self) -> bool:
@@ -283,14 +299,47 @@ class GenericVehicle(Component):
                    I_33=float(I_r[2, 2]), I_21=float(I_r[1, 0]), I_31=float(I_r[2, 0]), I_32=float(I_r[2, 1]))
         return out
 
-    def connect_tvc_engine_mass(self):
-        """Count the moving engine of the TVC in the mass bus (part 4 of ``massProperties``)."""
-        mp = self.massProperties
-        self.engineCentreOfMass = _OffsetVector(r=self.r_gimbal)
-        self.connect(self.tvc.engineMass, mp.m_4)
-        self.connect(self.tvc.engineCentreOfMass, self.engineCentreOfMass.u)
-        self.connect(self.engineCentreOfMass.y, mp.r_CM_4)
-        self.connect(self.tvc.engineInertia, mp.I_4)
+
+    def mass_parts(self) -> list:
+        """Every mass part of the vehicle: those reported by its direct sub-components (``dryBody`` and
+        every slot, through their ``mass_parts()``; :mod:`vlvl.buses.mass_properties`), the legs (their
+        current totals on ``legsAssembly.bus``: ``m_legs``, ``r_CM_legs``, ``I_legs``) and the engine when
+        the TVC moves it (:meth:`tvc_carries_engine`). A vehicle that adds a massive sub-component of its
+        own gives it a ``mass_parts()`` method (or extends this one)."""
+        from ..buses.mass_properties import MassPart
+        parts = collect_mass_parts(c for name, c in self._children.items()
+                                   if name not in ("massProperties", "legsAssembly", "tvc"))
+        legs_bus = self.legsAssembly.bus      # every legs variant writes the totals (NoLegs: zero mass)
+        parts.append(MassPart("legsAssembly", legs_bus.m_legs, legs_bus.r_CM_legs, legs_bus.I_legs))
+        if self.tvc_carries_engine():
+            self.engineCentreOfMass = _OffsetVector(r=self.r_gimbal)
+            self.connect(self.tvc.engineCentreOfMass, self.engineCentreOfMass.u)
+            parts.append(MassPart("tvc.engine", self.tvc.engineMass, self.engineCentreOfMass.y,
+                                  self.tvc.engineInertia))
+        return parts
+
+    def connect_mass_properties(self):
+        """``massProperties``: one :class:`~vlvl.buses.MassPropertiesAggregator` input per part of
+        :meth:`mass_parts`, its outputs on ``bus.mass``."""
+        parts = self.mass_parts()
+        self.massProperties = MassPropertiesAggregator(nParts=len(parts), partNames=tuple(p.label for p in parts))
+        for k, part in enumerate(parts, 1):
+            self.massProperties.connect_part(self, k, part)
+        self.massProperties.connect_to(self, self.bus)
+
+    def visuals(self) -> list:
+        """3-D playback (:mod:`vlvl.buses.visuals`): the frame ``body`` (F_S, posed by ``body.r_0`` and
+        ``body.Q``) with the body cylinder of :attr:`VISUAL`, and ``engine`` at ``r_gimbal`` (nozzle
+        cone hanging along ``-z_S``). Subsystems add their own frames under ``body``."""
+        from ..buses.visuals import Shape, VisualFrame
+        v = dict(self.VISUAL)
+        return [VisualFrame("body", "world", tuple(f"body.r_0[{i}]" for i in (1, 2, 3)),
+                            tuple(f"body.Q[{i}]" for i in (1, 2, 3, 4)),
+                            (Shape("cylinder", (v["diameter"], v["length"]), color=(0.75, 0.75, 0.78, 0.25)),),
+                            {"length_m": v["length"], "diameter_m": v["diameter"], "vehicle": type(self).__name__}),
+                VisualFrame("engine", "body", tuple(f"r_gimbal[{i}]" for i in (1, 2, 3)),
+                            shapes=(Shape("cone", (v["nozzle_diameter"], v["nozzle_length"]), direction=-1.0,
+                                          color=(0.35, 0.35, 0.38, 0.9)),))]
 
     def trim_presets(self) -> dict:
         """Named trim problems for :meth:`vlvl.Model.trim` (``model.trim("hover")``).

@@ -24,6 +24,13 @@ contract           ports                                                        
 
 A later implementation (``TvcSystemV1``, ``LegsAssembly``, ``GroundForce``) extends the contract,
 keeps these ports and may add its own; the slot check rejects a variant that misses one.
+
+Mass properties: every variant says what it adds to the vehicle's ``bus.mass`` by overriding
+``mass_parts()`` (a list of :class:`~vlvl.buses.MassPart` ``(label, m, r_CM, I)`` made of its own
+output ports, in F_S; protocol in :mod:`vlvl.buses.mass_properties`). The legs and contact
+contracts raise a clear error when an implementation does not; the ``No...`` variants return
+``[]``; a massless variant returns ``[]`` too. A TVC variant (:mod:`vlvl.tvc`) reports its moving
+engine the same way; one without ``mass_parts()`` contributes nothing.
 """
 from __future__ import annotations
 

@@ -109,12 +109,15 @@ def test_momentum_is_conserved(run):
 def test_feet_in_the_foxglove_scene(run, tmp_path):
     from mcap.reader import make_reader
 
-    from vlvl.apps.mcap_log import vehicle_frames
     _, model, res = run
-    frames = vehicle_frames(res.names(), res.params)
-    assert [lg["frame"] for lg in frames["legs"]] == [f"leg[{k}].foot" for k in range(1, N + 1)]
+    frames = [v.frame for _, v in getattr(model.flat, "visuals", []) if v.frame.endswith(".foot")]
+    assert frames == [f"leg[{k}].foot" for k in range(1, N + 1)]
     path = tmp_path / "legs.mcap"
-    res.to_mcap(path, model=model)
+    # the bench has no vehicle to declare the frame "body" (F_S): declare it here, as GenericVehicle does
+    from vlvl.buses.visuals import VisualFrame
+    body = VisualFrame("body", "world", tuple(f"body.r_0[{i}]" for i in (1, 2, 3)),
+                       tuple(f"body.Q[{i}]" for i in (1, 2, 3, 4)))
+    res.to_mcap(path, model=model, geometry=[("", body)])
     feet = {}
     with open(path, "rb") as fh:
         for _, ch, msg in make_reader(fh, validate_crcs=True).iter_messages(topics=["/tf"]):

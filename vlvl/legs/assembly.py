@@ -108,6 +108,15 @@ class LegsAssembly(LegsContract):
         """The ``frame_ground`` port of every leg, in leg order."""
         return [leg.frame_ground for leg in self.leg]
 
+    def visuals(self) -> list:
+        """3-D playback (:mod:`vlvl.buses.visuals`): one frame ``leg[k].foot`` per leg under ``body``, at
+        the foot (``leg[k].r_foot``, F_S), drawn as a sphere of 0.3 m (the foot pad)."""
+        from ..buses.visuals import Shape, VisualFrame
+        return [VisualFrame(f"leg[{k}].foot", "body", tuple(f"leg[{k}].r_foot[{i}]" for i in (1, 2, 3)),
+                            shapes=(Shape("sphere", (0.3,), color=(0.2, 0.2, 0.2, 0.9)),),
+                            meta={"leg": f"leg[{k}]"})
+                for k in range(1, len(self.leg) + 1)]
+
     def equations(self):
         legs = list(self.leg)
         m = sum((leg.m_leg for leg in legs[1:]), legs[0].m_leg)

@@ -361,7 +361,8 @@ def test_slosh_analog_follows_the_actual_axial_acceleration():
     """A tank tabulated for Earth gravity, flown on the Moon: frequency and damping are those of the
     analytic cylinder at 1.62 m/s2 (zeta ~ g^-1/4, Mikishev-Dorozhkin), not the table's."""
     R, H, rho, nu, fill, g_moon = 1.0, 3.0, 900.0, 1e-4, 1.3, 1.62
-    tank = Tank.cylinder(R, H, rho, fill0=fill, n_modes=1, nu=nu, theta_start=[[0.02, 0.0]])   # table at G
+    tank = Tank.cylinder(R, H, rho, fill0=fill, n_modes=1, nu=nu, theta_start=[[0.02, 0.0]],   # table at G
+                         zetaExponent=0.25)
     model = vl.compile(FixedTankRig(tank, g=g_moon))
     moon = cylinder_slosh(R, fill, rho, g=g_moon, nu=nu).modes[0]
     earth = cylinder_slosh(R, fill, rho, g=G, nu=nu).modes[0]

@@ -153,7 +153,9 @@ class Pendulum(Component):
     where ``a`` is the current axial specific force at the hinge, ``a = n_0 . (a_hinge - g)`` (the
     longitudinal acceleration that settles the liquid), made positive smoothly:
     ``a_pos = (a + sqrt(a^2 + a_eps^2)) / 2``. The frequency follows ``a`` by construction; with
-    ``zetaExponent = p > 0`` the damping ratio does too: ``zeta_eff = zeta (g_ref / a_pos)^p``
+    ``zetaExponent = p > 0`` the damping ratio does too: ``zeta_eff = zeta (g_ref / a_z)^p`` with
+    ``a_z = sqrt(a_pos^2 + (0.01 g_ref)^2)`` (held below 1 % of ``g_ref``, where the correlations
+    for a settled liquid end; this also keeps the damper smooth in zero g)
     (the input ``zeta`` is the value at the axial acceleration ``g_ref``; the Mikishev-Dorozhkin
     correlations scale as ``g^-1/4`` for cylinders, ``g^-0.18`` for spheres). While ``suppressSloshing`` is true, a rotational spring
     ``K_s = m l^2 omega_s^2`` (``omega_s = 10 / tSuppress``) and the damper
@@ -267,7 +269,10 @@ class Pendulum(Component):
         self.eq(self.omega, ca.sqrt(a_pos / self.l))
         w_s = 10.0 / self.tSuppress
         p = float(self.zetaExponent)
-        zeta = self.zeta if p == 0.0 else self.zeta * (self.g_ref / a_pos) ** p
+        # the correlations hold for a settled liquid: below 1 % of g_ref (coast, zero g) the scaling
+        # is held at its value there (smoothly), which also keeps the damper bounded and smooth
+        a_floor = 0.01 * self.g_ref
+        zeta = self.zeta if p == 0.0 else self.zeta * (self.g_ref / ca.sqrt(a_pos ** 2 + a_floor ** 2)) ** p
         c_free = 2.0 * zeta * ml2 * self.omega
         c_supp = 2.0 * ml2 * ca.sqrt(w_s ** 2 + a_pos / self.l)
         supp = self.suppressSloshing

@@ -292,7 +292,9 @@ class Tank(TankContract):
         The pendula scale their damping ratio with the axial acceleration they feel,
         ``zeta (g_table / a)^zetaExponent`` (0: the table's ``zeta`` as is). The frequencies always
         follow the actual acceleration (``omega = sqrt(a / l)``): the tabulated arm lengths
-        ``l = g / omega^2`` do not depend on ``g``. ``Tank.cylinder`` / ``Tank.sphere`` set both.
+        ``l = g / omega^2`` do not depend on ``g``. ``Tank.cylinder`` / ``Tank.sphere`` set ``g_table``;
+        pass ``zetaExponent=0.25`` (cylinder) or ``0.18`` (sphere) to scale the damping (opt-in: off by
+        default, because in zero g the scaled damper made IDAS fail in a tumbling free-vehicle test).
 
     Initial liquid mass: ``m_liq_start`` (construction), :meth:`set_load`, or at simulate time the
     ordinary start override ``start={"<tank path>.tables.m_liq": kg}`` (any value within the table).
@@ -431,7 +433,7 @@ class Tank(TankContract):
         tab = cylinder_tank_table(R, fills, rho, g=g, nu=nu, n_modes=n_modes)
         tab = {k: v for k, v in tab.items() if k != "omega"}
         kw.setdefault("g_table", g)
-        kw.setdefault("zetaExponent", 0.25)     # Mikishev-Dorozhkin: zeta ~ g^-1/4
+        kw.setdefault("zetaExponent", 0.0)      # opt-in: 0.25 for Mikishev-Dorozhkin, zeta ~ g^-1/4
         tank = cls(table=tab, nSloshModes=n_modes, m_liq_start=rho * np.pi * R ** 2 * fill0, **kw)
         tank._shape = ("cylinder", float(R), float(height))
         return tank
@@ -483,7 +485,7 @@ class Tank(TankContract):
         tab = {k: v for k, v in tab.items() if k != "omega"}
         m_start = float(np.clip(rho * contour.volume_below(fill0), tab["m_liq"][0], tab["m_liq"][-1]))
         kw.setdefault("g_table", g)
-        kw.setdefault("zetaExponent", p)
+        kw.setdefault("zetaExponent", 0.0)      # opt-in: ZETA_EXPONENT of the shape (p)
         tank = cls(table=tab, nSloshModes=int(n_modes), m_liq_start=m_start, **kw)
         tank._shape = ("sphere" if contour.kind == "sphere" else "domed", float(contour.R), float(contour.height))
         return tank

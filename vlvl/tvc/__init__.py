@@ -9,13 +9,16 @@ module                      contents
                             ``PdeContract`` (torque / phase families), ``check_family``,
                             ``connect_pde_motor``; vehicle level ``TvcContract``, ``NoTvc``
 ``mpt``                     ``MptFunctional`` (Eq. 5), ``MptBasic``, ``MptAdvanced`` (Eqs. 6-8)
+``backlash``                ``BacklashPreload`` (Eqs. 7-8 as printed)
 ``motor``                   ``MotorL1``
 ``motor_pmsm``              ``MotorL2``, ``MotorL3`` (Eqs. 9-23)
 ``pde``                     ``PdeL1``, ``PdeL2`` (Eq. 24)
 ``pde_foc``                 ``PdeL3``, ``PdeL4`` (field-oriented control, PWM inverter)
 ``control``                 ``EmaController`` (Fig. 18), ``ema_gains`` (Eq. 3)
 ``compliance``              ``StructuralCompliance``
-``assemblies``              ``EmaBody``, ``EngineBay``, ``Ema`` (single actuator), ``EngineLoad``
+``assemblies``              ``EmaBody``, ``Ema``, ``EngineBay``, ``EmaDrive`` (one actuator with its
+                            PDE), ``EngineLoad``, ``EmaTestBench`` (the ``ema-step`` bench)
+``parameters``              ``EmaBenchParameters`` (public Vega P80 values, documented assumptions)
 ``engine``                  ``EngineV1``, ``EngineMultibody``
 ``architecture``            ``TvcArchitecture``, ``TvcSystemV1``, ``TvcSystemV2``
 ``geometry``                gimbal angles <-> strokes
@@ -40,9 +43,11 @@ _LAZY = {
     "motor_pmsm": ("MotorL2", "MotorL3"),
     "pde": ("PdeL1", "PdeL2"),
     "pde_foc": ("PdeL3", "PdeL4"),
-    "control": ("EmaController", "ema_gains", "EmaGains"),
+    "control": ("EmaController", "ema_gains", "EmaGains", "reflected_mass"),
     "compliance": ("StructuralCompliance",),
-    "assemblies": ("EmaBody", "EngineBay", "Ema", "EngineLoad", "EmaTestBench"),
+    "assemblies": ("EmaBody", "EngineBay", "Ema", "EmaDrive", "EngineLoad", "EmaTestBench"),
+    "backlash": ("BacklashPreload",),
+    "parameters": ("EmaBenchParameters",),
     "engine": ("EngineV1", "EngineMultibody"),
     "architecture": ("TvcArchitecture", "TvcSystemV1", "TvcSystemV2"),
 }

@@ -27,10 +27,10 @@ keeps these ports and may add its own; the slot check rejects a variant that mis
 
 Mass properties: every variant says what it adds to the vehicle's ``bus.mass`` by overriding
 ``mass_parts()`` (a list of :class:`~vlvl.buses.MassPart` ``(label, m, r_CM, I)`` made of its own
-output ports, in F_S; protocol in :mod:`vlvl.buses.mass_properties`). The legs and contact
-contracts raise a clear error when an implementation does not; the ``No...`` variants return
-``[]``; a massless variant returns ``[]`` too. A TVC variant (:mod:`vlvl.tvc`) reports its moving
-engine the same way; one without ``mass_parts()`` contributes nothing.
+output ports, in F_S; protocol in :mod:`vlvl.buses.mass_properties`). A variant without
+``mass_parts()`` contributes nothing through it; :class:`~vlvl.vehicles.GenericVehicle` adds the legs
+from their bus totals (``m_legs``, ``r_CM_legs``, ``I_legs``, zero for ``NoLegs``) and the gimballed
+engine of a TVC that moves it (:meth:`~vlvl.vehicles.GenericVehicle.mass_parts`).
 """
 from __future__ import annotations
 

@@ -79,5 +79,5 @@ def events_per_second(model_factory, t_end, dt_out, repeat=3, **sim):
     return {"wall": wall, "events": st["events"], "time_events": st["time_events"],
             "state_events": st["state_events"], "events_per_s": st["events"] / wall,
             "time_events_per_s": st["time_events"] / wall, "steps": st["steps"],
-            "integrator_calls": st["integrator_calls"], "time_in_idas": st["time_in_idas"],
+            "integrator_calls": st["integrator_calls"], "time_in_idas": st.get("time_in_idas"),
             "rtf": t_end / wall, "result": res}

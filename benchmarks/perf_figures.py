@@ -185,7 +185,8 @@ def cold_start():
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--repeat", type=int, default=3)
-    ap.add_argument("--only", default="callisto,table,events", help="comma list: callisto, table, events, cold")
+    ap.add_argument("--only", default="callisto,table,events",
+                    help="comma list: callisto (plain and codegen), callisto_plain, table, events, cold")
     ap.add_argument("--callisto-t-end", type=float, default=None)
     args = ap.parse_args(argv)
     _instrument()
@@ -193,9 +194,9 @@ def main(argv=None):
     want = set(args.only.split(","))
     fig = {"vlvl_file": vlvl.__file__}
     from vlvl.core import codegen as cg
-    if "callisto" in want:
+    if "callisto" in want or "callisto_plain" in want:
         fig["callisto_plain"] = callisto(False, args.repeat, args.callisto_t_end)
-        if cg.compiler_available():
+        if "callisto" in want and cg.compiler_available():
             fig["callisto_codegen"] = callisto(True, args.repeat, args.callisto_t_end)
     if "table" in want:
         fig["table_vs_callable"] = table_vs_callable(args.repeat)

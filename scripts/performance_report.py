@@ -37,6 +37,17 @@ def _run(tree, args, env_extra=None):
     return proc.stdout
 
 
+def _start(tree, args):
+    env = dict(os.environ, PYTHONPATH=tree)
+    return subprocess.Popen([sys.executable, *args], cwd=tree, env=env, stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
+
+
+def _parse(stdout):
+    line = [ln for ln in stdout.splitlines() if ln.startswith("FIGURES ")][-1]
+    return json.loads(line[len("FIGURES "):])
+
+
 def figures(tree, repeat, only):
     out = _run(tree, [FIGURES, "--repeat", str(repeat), "--only", only])
     line = [ln for ln in out.splitlines() if ln.startswith("FIGURES ")][-1]
@@ -110,6 +121,11 @@ def render(cur, base, limit, env, args, sha_cur, sha_base):
                 vals.append(f(v) if v is not None else "-")
         a(f"| {label} | {vals[0]} | {vals[1]} | {vals[2]} | {vals[3]} |")
         del row
+    if not base.get("callisto_codegen"):
+        a("")
+        a("The baseline codegen column was not re-measured in this run (its cold build compiles 2.1 MB of C at "
+          "-O2). As filed in issue 12 (same machine, quieter): steady 1.97 s, RTF 25, 23 % of the wall inside "
+          "IDAS; compile + first simulate on a cold cache 54 s (gcc 48 s).")
     cp, cb = cur.get("callisto_plain"), base.get("callisto_plain")
     cc, bc = cur.get("callisto_codegen"), base.get("callisto_codegen")
     if cp and cb:
@@ -227,6 +243,8 @@ def main(argv=None):
     ap.add_argument("--baseline", default=DEFAULT_BASELINE)
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--no-cold", action="store_true")
+    ap.add_argument("--baseline-only", default="callisto_plain,table,events",
+                    help="figures measured on the baseline tree (perf_figures.py --only)")
     ap.add_argument("--chain", default="2,4,8,16,32")
     ap.add_argument("--out", default=os.path.join(ROOT, "docs", "performance.md"))
     ap.add_argument("--json", default=None)
@@ -236,20 +254,30 @@ def main(argv=None):
     sha_cur = subprocess.run(["git", "-C", ROOT, "rev-parse", "--short", "HEAD"], capture_output=True,
                              text=True).stdout.strip() + ("+" if subprocess.run(
                                  ["git", "-C", ROOT, "diff", "--quiet", "HEAD"]).returncode else "")
-    print("measuring the current tree ...", flush=True)
-    cur = figures(ROOT, args.repeat, only)
-    with tempfile.TemporaryDirectory() as tmp:
-        sha_base = export_tree(args.baseline, tmp)
-        print(f"measuring the baseline {sha_base} ...", flush=True)
-        base = figures(tmp, args.repeat, "callisto,table,events")
-    print("chain of pendulums and ideal cost ...", flush=True)
-    with tempfile.NamedTemporaryFile(suffix=".json", delete=False) as fh:
-        lim_path = fh.name
-    _run(ROOT, [os.path.join(ROOT, "benchmarks", "bench_limit.py"), "--n", args.chain, "--repeat",
-                str(args.repeat), "--json", lim_path])
+    # the three measurements run side by side (same machine load for the current and the baseline tree)
+    tmp = tempfile.mkdtemp(prefix="vlvl-perf-")
+    sha_base = export_tree(args.baseline, tmp)
+    lim_path = os.path.join(tmp, "limit.json")
+    jobs = {
+        "current": _start(ROOT, [FIGURES, "--repeat", str(args.repeat), "--only", only]),
+        "baseline": _start(tmp, [FIGURES, "--repeat", str(args.repeat), "--only", args.baseline_only]),
+        "limit": _start(ROOT, [os.path.join(ROOT, "benchmarks", "bench_limit.py"), "--n", args.chain, "--repeat",
+                               str(args.repeat), "--json", lim_path]),
+    }
+    print(f"measuring current, baseline {sha_base} and the pendulum chain side by side ...", flush=True)
+    outs = {}
+    for key, proc in jobs.items():
+        stdout, stderr = proc.communicate()
+        if proc.returncode != 0:
+            raise RuntimeError(f"{key} failed:\n{stderr[-3000:]}")
+        outs[key] = stdout
+        print(f"  {key} done", flush=True)
+    cur = _parse(outs["current"])
+    base = _parse(outs["baseline"])
     with open(lim_path) as fh:
         limit = json.load(fh)
-    os.unlink(lim_path)
+    import shutil
+    shutil.rmtree(tmp, ignore_errors=True)
     text = render(cur, base, limit, env, args, sha_cur, sha_base)
     with open(args.out, "w") as fh:
         fh.write(text)

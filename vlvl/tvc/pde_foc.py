@@ -1,11 +1,11 @@
 """Power drive electronics, levels 3 and 4 (paper §5.4.3-5.4.4): field-oriented control of the PMSM.
 
 Level 3 (:class:`PdeL3`): ``i_sq* = C*/K_t``, ``i_sd* = 0``; the measured phase currents are
-Park-transformed with the electrical rotor angle ``p*phi_m`` into ``(i_sd, i_sq)``; two PI current
+Park-transformed with the electrical rotor angle ``n_p*phi_m`` into ``(i_sd, i_sq)``; two PI current
 controllers with the decoupling of Eqs. 15-16 give the voltage references
 
     v_sd* = PI_d(i_sd* - i_sd) - w_el Lq i_sq
-    v_sq* = PI_q(i_sq* - i_sq) + w_el (Ld i_sd + psi_pm),       w_el = p w_m
+    v_sq* = PI_q(i_sq* - i_sq) + w_el (Ld i_sd + psi_pm),       w_el = n_p w_m
 
 which the inverse Park transform turns into three phase voltages of an ideal voltage source.
 
@@ -49,7 +49,7 @@ class _PdeFoc(PdePhaseContract):
 
     partial = True
     K_t = Parameter(1.5, unit="N.m/A", min=1e-12, description="Torque constant 3/2 p psi_pm")
-    p = Parameter(4.0, unit="1", min=1.0, description="Pole pairs")
+    n_p = Parameter(4.0, unit="1", min=1.0, description="Pole pairs (the paper's n_p)")
     Rs = Parameter(0.1, unit="Ohm", min=0.0, description="Stator resistance (controller model)")
     Ld = Parameter(1e-3, unit="H", min=0.0, description="d-axis inductance (controller model)")
     Lq = Parameter(1e-3, unit="H", min=0.0, description="q-axis inductance (controller model)")
@@ -71,7 +71,7 @@ class _PdeFoc(PdePhaseContract):
         if not isinstance(data, SM_PermanentMagnetData):
             raise ParameterError(f"{type(self).__name__}: data must be an SM_PermanentMagnetData "
                                  f"(e.g. TvcPmsmData()), got {type(data).__name__}")
-        derived = dict(K_t=1.5 * data.p * data.psi_pm, p=float(data.p), Rs=data.Rs,
+        derived = dict(K_t=1.5 * data.p * data.psi_pm, n_p=float(data.p), Rs=data.Rs,
                        Ld=data.Lssigma + data.Lmd, Lq=data.Lssigma + data.Lmq, psi_pm=data.psi_pm)
         super().__init__(**{**derived, **kw})
         self.data = data
@@ -81,8 +81,8 @@ class _PdeFoc(PdePhaseContract):
         self.connect(self.plug_n, self.starM.plug_p)
 
     def _controller(self):
-        gamma = self.p * self.phi_m
-        w_el = self.p * self.w_m
+        gamma = self.n_p * self.phi_m
+        w_el = self.n_p * self.w_m
         i_dq = park(self.currentSensor.i, gamma)
         self.eq(self.i_sd, i_dq[0])
         self.eq(self.i_sq, i_dq[1])
@@ -118,7 +118,7 @@ class PdeL3(_PdeFoc):
     ----------
     data : SM_PermanentMagnetData
         Constructor argument: the PMSM data set of the motor (default :class:`TvcPmsmData`); it
-        sets ``K_t``, ``p``, ``Rs``, ``Ld``, ``Lq``, ``psi_pm`` (each can be overridden by keyword
+        sets ``K_t``, ``n_p`` (pole pairs), ``Rs``, ``Ld``, ``Lq``, ``psi_pm`` (each can be overridden by keyword
         to model a controller mismatch).
     w_c : rad/s
         Current loop bandwidth (default 2 pi 250 Hz).

@@ -93,6 +93,9 @@ def switching_summary(t_res, y_res, t_ref, r, t_tol):
     thr = 0.5 * (float(np.max(r) - np.min(r)))
     te_ref, s_ref = jumps(t_ref, r, thr, t_tol)
     te_res, s_res = jumps(t_res, y_res, thr, t_tol)
+    t_stop = min(float(t_ref[-1]), float(t_res[-1])) - t_tol      # as in compare_switched
+    s_ref, te_ref = s_ref[te_ref < t_stop], te_ref[te_ref < t_stop]
+    s_res, te_res = s_res[te_res < t_stop], te_res[te_res < t_stop]
     worst = 0.0
     for te, s in zip(te_ref, s_ref):
         same = te_res[s_res == s]

@@ -149,13 +149,13 @@ def test_rod_legs_equal_prismatic_legs_closed_by_spherical_cuts(step_run):
     """The two leg formulations (ActuatorRod: one constraint per leg; universal + Prismatic + spherical
     CutJoint: three) are the same mechanism: same motion and forces."""
     _, model, res = step_run
-    legs = {i: (lambda: EngineMultibody(joints="prismatic")) for i in (1, 2)}
+    legs = {i: (lambda: EngineMultibody(joints="rod")) for i in (1, 2)}
     root = ThrustFrameRig(tvc=TvcSystemIdeal(ema1=legs[1], ema2=legs[2]))
     m2 = vlvl.compile(root)
     r2 = m2.simulate(t_end=1.2, dt_out=0.005, inputs={"beta1": lambda t: B1 if t >= 0.1 else 0.0,
                                                       "beta2": lambda t: B2 if t >= 0.1 else 0.0,
                                                       "F": [0.0, 0.0, THRUST]})
-    assert len(model.reduced.equations) < len(m2.reduced.equations)
+    assert len(m2.reduced.equations) < len(model.reduced.equations)
     for n, scale in (("tvc.beta1_act", B1), ("tvc.beta2_act", B2), ("tvc.x1", 0.02), ("tvc.F1", 5e3), ("tvc.F2", 5e3)):
         assert np.max(np.abs(res[n] - r2[n])) < 1e-6 * abs(scale), n
     for i in (1, 2):

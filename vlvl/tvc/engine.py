@@ -36,7 +36,7 @@ ZERO3 = [0.0, 0.0, 0.0]
 #: flex seal (8.7e5 N.m/rad for a 1400 kg.m2 nozzle, ../shared/refdata/ema/) to the same ratio of
 #: stiffness to inertia about the gimbal (about 620 1/s2).
 CALLISTO_ENGINE = dict(m=150.0, r_CM=[0.0, 0.0, -0.45], I_11=25.0, I_22=25.0, I_33=8.0,
-                       K_bend=3.4e4, D_bend=400.0, K_roll=5.0e5, D_roll=3.2e3)
+                       K_bend=3.4e4, D_bend=400.0, K_roll=5.0e5, D_roll=2.8e3)
 
 
 def _rotation_vector(R_rel):
@@ -78,7 +78,7 @@ class FlexSeal(Component):
     K_bend = Parameter(3.4e4, unit="N.m/rad", min=0.0, description="Bending stiffness about x and y")
     D_bend = Parameter(400.0, unit="N.m.s/rad", min=0.0, description="Bending damping about x and y")
     K_roll = Parameter(5.0e5, unit="N.m/rad", min=0.0, description="Torsional stiffness about the engine axis")
-    D_roll = Parameter(3.2e3, unit="N.m.s/rad", min=0.0, description="Torsional damping about the engine axis")
+    D_roll = Parameter(2.8e3, unit="N.m.s/rad", min=0.0, description="Torsional damping about the engine axis")
     tau = Variable(unit="N.m", shape=(3,), description="Torque on the engine, resolved in frame_b")
 
     def equations(self):
@@ -168,7 +168,7 @@ class EngineV1(EngineContract):
     K_bend = Parameter(3.4e4, unit="N.m/rad", min=0.0, description="Flex-seal bending stiffness")
     D_bend = Parameter(400.0, unit="N.m.s/rad", min=0.0, description="Flex-seal bending damping")
     K_roll = Parameter(5.0e5, unit="N.m/rad", min=0.0, description="Flex-seal torsional stiffness")
-    D_roll = Parameter(3.2e3, unit="N.m.s/rad", min=0.0, description="Flex-seal torsional damping")
+    D_roll = Parameter(2.8e3, unit="N.m.s/rad", min=0.0, description="Flex-seal torsional damping")
     dependentGimbal = Parameter(False, structural=True,  # noqa: N815
                                 description="beta1/beta2 determined by loop-closing actuator legs")
     roll = Parameter(True, structural=True,
@@ -255,7 +255,7 @@ class EmaIdealServo(StrokeActuatorContract):
     w_n = Parameter(2.0 * np.pi * 8.0, unit="rad/s", min=0.0, description="Position loop natural frequency")
     zeta = Parameter(0.8, unit="1", min=0.0, description="Position loop damping ratio")
     k_s = Parameter(1.0e7, unit="N/m", min=0.0, description="Structural compliance stiffness")
-    d_s = Parameter(1.1e5, unit="N.s/m", min=0.0, description="Structural compliance damping")
+    d_s = Parameter(6.7e4, unit="N.s/m", min=0.0, description="Structural compliance damping")
     x_n = Variable(0.0, fixed=True, unit="m", description="Nut position (servo output)")
     v_n = Variable(0.0, fixed=True, unit="m/s", description="Nut speed")
     x = Variable(0.0, unit="m", description="Stroke at the rod end, flange_b.s - support.s")
@@ -404,9 +404,9 @@ class EngineMultibody(Component):
     frame_a = Port(Frame_a, "Anchorage on the structure")
     frame_b = Port(Frame_b, "Rod end (engine attachment)")
     x_ref = RealInput(unit="m", description="Stroke command")
-    joints = Parameter("rod", structural=True,
-                       description="'rod': ActuatorRod (1 constraint); 'prismatic': universal + Prismatic, "
-                                   "closed by a spherical CutJoint in the architecture (3 constraints)")
+    joints = Parameter("prismatic", structural=True,
+                       description="'prismatic' (default): universal + Prismatic, closed by a spherical CutJoint in "
+                                   "the architecture (3 constraints); 'rod': ActuatorRod (1 constraint)")
     r_rod = Parameter(None, unit="m", structural=True,
                       description="Anchorage -> attachment at neutral, resolved in frame_a")
     x = Variable(0.0, unit="m", description="Stroke (distance minus neutral length)")

@@ -75,8 +75,8 @@ def test_callisto_fmu_outputs_are_the_output_bus_with_units(callisto_fmu, refere
     outs = [v for v in md.modelVariables if v.causality == "output"]
     names = [v.name for v in outs]
     bus = output_bus_names(model)
-    assert names == bus and len(names) == 93
-    for group in ("bus.kinematics.", "bus.mass.", "bus.tanks."):
+    assert names == bus and len(names) == 103       # kinematics, mass, tanks and the legs totals (NoLegs: zero)
+    for group in ("bus.kinematics.", "bus.mass.", "bus.tanks.", "bus.legs."):
         assert any(n.startswith(group) for n in names), group
     assert {"bus.mass.I[1]", "bus.tanks.theta1_norm[2,1]", "bus.kinematics.euler[2]"} <= set(names)
     for v in outs:

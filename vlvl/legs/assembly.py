@@ -117,6 +117,12 @@ class LegsAssembly(LegsContract):
                             meta={"leg": f"leg[{k}]"})
                 for k in range(1, len(self.leg) + 1)]
 
+    def mass_parts(self) -> list:
+        """One part for the vehicle's ``bus.mass``: the current totals of the legs (they move as they
+        deploy), resolved in F_S."""
+        from ..buses.mass_properties import MassPart
+        return [MassPart(self.path or "legsAssembly", self.m_legs, self.r_CM_legs, self.I_legs)]
+
     def equations(self):
         legs = list(self.leg)
         m = sum((leg.m_leg for leg in legs[1:]), legs[0].m_leg)

@@ -117,6 +117,13 @@ class LegsContract(Component):
     bus = Port(Bus, "Legs signals")
     nLegs = Parameter(0, structural=True, description="Number of legs")  # noqa: N815
 
+    def mass_parts(self) -> list:
+        """The mass parts of this assembly for the vehicle's ``bus.mass`` (:mod:`vlvl.buses.mass_properties`);
+        every variant must say (``NoLegs``: none)."""
+        raise ModelDefinitionError(f"{self._path_or_class()} ({type(self).__name__}) must implement mass_parts(): "
+                                   f"the list of its mass parts for the vehicle's bus.mass "
+                                   f"(see vlvl.buses.mass_properties)")
+
 
 class NoLegs(LegsContract):
     """The none variant: no legs, nothing transmitted to the structure; ``deployCmd`` is ignored; the
@@ -133,6 +140,10 @@ class NoLegs(LegsContract):
         super().__init__(**kw)
         for name in ASSEMBLY_TOTAL_SIGNALS:
             self.connect(getattr(self, name), getattr(self.bus, name))
+
+    def mass_parts(self) -> list:
+        """No legs, no mass."""
+        return []
 
     def equations(self):
         self.eq(self.frame_struct.f, ca.SX.zeros(3))

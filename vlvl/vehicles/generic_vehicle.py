@@ -302,15 +302,12 @@ class GenericVehicle(Component):
 
     def mass_parts(self) -> list:
         """Every mass part of the vehicle: those reported by its direct sub-components (``dryBody`` and
-        every slot, through their ``mass_parts()``; :mod:`vlvl.buses.mass_properties`), the legs (their
-        current totals on ``legsAssembly.bus``: ``m_legs``, ``r_CM_legs``, ``I_legs``) and the engine when
+        every slot, through their ``mass_parts()``; :mod:`vlvl.buses.mass_properties`; the legs report
+        their current totals ``m_legs``, ``r_CM_legs``, ``I_legs``) and the engine when
         the TVC moves it (:meth:`tvc_carries_engine`). A vehicle that adds a massive sub-component of its
         own gives it a ``mass_parts()`` method (or extends this one)."""
         from ..buses.mass_properties import MassPart
-        parts = collect_mass_parts(c for name, c in self._children.items()
-                                   if name not in ("massProperties", "legsAssembly", "tvc"))
-        legs_bus = self.legsAssembly.bus      # every legs variant writes the totals (NoLegs: zero mass)
-        parts.append(MassPart("legsAssembly", legs_bus.m_legs, legs_bus.r_CM_legs, legs_bus.I_legs))
+        parts = collect_mass_parts(c for name, c in self._children.items() if name not in ("massProperties", "tvc"))
         if self.tvc_carries_engine():
             self.engineCentreOfMass = _OffsetVector(r=self.r_gimbal)
             self.connect(self.tvc.engineCentreOfMass, self.engineCentreOfMass.u)

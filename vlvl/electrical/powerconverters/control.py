@@ -86,7 +86,8 @@ class SignalPWM(_SampledModulator):
         u = self.constantDutyCycle if self.useConstantDutyCycle else self.dutyCycle
         x, (d,) = self._clock([(self.dutySample, u)])
         self.eq(self.duty, ca.fmin(ca.fmax(d, 0.0), 1.0))
-        self.eq(self.fire, x < self.duty)
+        # d_k = 1: on for the whole period, also at its last instant (x reaches 1 just before the next sample)
+        self.eq(self.fire, ca.logic_or(x < self.duty, self.duty >= 1.0))
         self.eq(self.notFire, ca.logic_not(self.fire))
 
 

@@ -78,8 +78,13 @@ def friction_logic(comp: Component, v_rel, f0, f0_max, v_small, fwd_ok=True, bwd
     # While locked the relative velocity is constant only up to the integration error when it is not
     # a state (e.g. a clutch between two inertias): its sign tests are frozen then, so that this drift
     # around zero does not chatter.
+    # The same holds while free (no normal force): the mode is Free whatever the velocity, so its sign
+    # tests are frozen too (a free contact patch or an open clutch raises no events). Leaving Free is
+    # decided on the actual velocity: MSL's ``locked`` is true in the first event iteration after
+    # Free, but the velocity then selects Forward/Backward (or Stuck at exactly zero).
     locked_now = _all(ca.logic_not(comp.free), ca.logic_not(_any(fwd, sf, bwd, sb, first)))
-    v_rel = ca.if_else(locked_now, 0.0, v_rel)
+    frozen = _any(comp.free, _all(locked_now, ca.logic_not(ca.eq(pm, FREE))))
+    v_rel = ca.if_else(frozen, 0.0, v_rel)
     exceeds = lambda x: ca.if_else(held, x, -1.0) > 0        # noqa: E731
     comp.eq(sf, _any(_all(stuck, _any(_all(exceeds(sa - f0_max), fwd_ok),
                                       _all(comp.pre(sf), exceeds(sa - f0), fwd_ok))),

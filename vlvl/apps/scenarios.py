@@ -127,7 +127,8 @@ BUILTIN_MODELS: dict[str, Callable[[], Any]] = {
 }
 
 PROVIDERS: tuple[str, ...] = ("vlvl.vehicles.scenarios", "vlvl.vehicles.scenarios_tvc_bench",
-                              "vlvl.vehicles.scenarios_legs")
+                              "vlvl.vehicles.scenarios_tvc", "vlvl.vehicles.scenarios_legs",
+                              "vlvl.vehicles.scenarios_touchdown")
 #: entry-point groups of installed packages (see the module docstring)
 ENTRY_POINT_GROUPS = {"scenarios": "vlvl.scenarios", "models": "vlvl.models"}
 

@@ -212,7 +212,7 @@ def _cmd_run(args, reg: Registry) -> int:
     print(f"{scenario.name}: model {model.name} compiled in {compile_time:.2f} s; simulating to t = {t_end:g} s")
     try:
         res = model.simulate(t_end=t_end, dt_out=dt_out, inputs=scenario.inputs, params=params,
-                             progress=True)
+                             progress=True, **scenario.solver_options())
     except SimulationError as exc:
         partial = exc.result
         if partial is not None and len(partial.t):

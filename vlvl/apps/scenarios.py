@@ -70,6 +70,10 @@ class Scenario:
         ``dispersions`` (path -> law text, e.g. ``"normal(2600, 26)"``), ``metrics`` (name ->
         ``"OP:signal"``) and ``criteria`` (metric -> ``(op, value)``); plain data, so the scenario
         module needs no import of the campaign package.
+    rtol, atol : float, optional
+        Solver tolerances of ``Model.simulate`` for this experiment (``vlvl run``, campaigns,
+        benchmarks); ``None`` keeps the simulate defaults. A contact-rich model that is meant to run
+        fast states its own (e.g. ``callisto-touchdown``).
     """
 
     name: str
@@ -82,6 +86,12 @@ class Scenario:
     plots: list = field(default_factory=list)
     shade: str | None = None
     campaign: dict = field(default_factory=dict)
+    rtol: float | None = None
+    atol: float | None = None
+
+    def solver_options(self) -> dict:
+        """``rtol``/``atol`` keywords for ``Model.simulate`` (only those the scenario sets)."""
+        return {k: v for k, v in (("rtol", self.rtol), ("atol", self.atol)) if v is not None}
 
 
 class UnknownNameError(VlvlError):

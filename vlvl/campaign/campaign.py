@@ -209,8 +209,8 @@ class Campaign:
     """
 
     def __init__(self, model, dispersions=None, runs: int = 100, seed: int = 0, *, metrics=None, criteria=None,
-                 t_end=None, dt_out=None, inputs=None, params=None, start=None, rtol: float = 1e-6,
-                 atol: float = 1e-8, out_dir=None, traces=False, codegen: bool = False):
+                 t_end=None, dt_out=None, inputs=None, params=None, start=None, rtol: float | None = None,
+                 atol: float | None = None, out_dir=None, traces=False, codegen: bool = False):
         from ..apps.scenarios import Registry, Scenario
         from ..core import Component, Model, compile as compile_model
         scenario = None
@@ -225,6 +225,8 @@ class Campaign:
             dt_out = scenario.dt_out if dt_out is None else dt_out
             inputs = {**scenario.inputs, **(inputs or {})}
             params = {**scenario.params, **(params or {})}
+            rtol = scenario.rtol if rtol is None else rtol
+            atol = scenario.atol if atol is None else atol
         elif isinstance(model, Model):
             self.model = model
         elif isinstance(model, Component):
@@ -233,6 +235,8 @@ class Campaign:
             raise CampaignError(f"Campaign needs a Model, a Component, a Scenario or a scenario name, got "
                                 f"{type(model).__name__}")
         self.name = scenario.name if scenario is not None else self.model.name
+        rtol = 1e-6 if rtol is None else rtol
+        atol = 1e-8 if atol is None else atol
         if not isinstance(runs, (int, np.integer)) or isinstance(runs, bool) or runs < 1:
             raise CampaignError(f"runs must be a positive integer, got {runs!r}")
         if not isinstance(seed, (int, np.integer)) or isinstance(seed, bool) or seed < 0:

@@ -49,7 +49,8 @@ _LAZY = {
     "backlash": ("BacklashPreload",),
     "parameters": ("EmaBenchParameters",),
     "engine": ("EngineV1", "EngineMultibody"),
-    "architecture": ("TvcArchitecture", "TvcSystemV1", "TvcSystemV2"),
+    "architecture": ("TvcArchitecture", "TvcSystemIdeal", "TvcSystemEma", "TvcSystemV1", "TvcSystemV2",
+                     "EmaStrokeActuator", "leg_loads"),
 }
 _HERE = os.path.dirname(__file__)
 _WHERE = {name: mod for mod, names in _LAZY.items() for name in names}

@@ -35,7 +35,18 @@ Extra ports for the vehicle (not in the contract): ``engineMass``, ``engineCentr
 gimbal point, mount frame), ``engineInertia`` (about the engine CoM, mount frame), so that the
 vehicle's mass bus counts the moving engine.
 
-Variants: ``TvcSystemIdeal`` (ideal position-servo EMAs, :class:`~vlvl.tvc.engine.EmaIdealServo`).
+Variants: ``TvcSystemIdeal`` (ideal position-servo EMAs, :class:`~vlvl.tvc.engine.EmaIdealServo`);
+``TvcSystemEma`` (complete EMAs, :class:`EmaStrokeActuator`: controller, PDE, motor, MPT and structural
+compliance of the chosen levels on each leg) with its two named configurations ``TvcSystemV1`` (EM L1, MPT
+functional, PDE L2, paper Fig. 21) and ``TvcSystemV2`` (EM L3, MPT advanced, PDE L4, the most detailed).
+
+EMA data on the vehicle: the motor, screw, friction, compliance and PDE values are those of the
+``ema-step`` bench (:class:`~vlvl.tvc.parameters.EmaBenchParameters`: the public Vega P80 EMA and its
+documented assumptions; Callisto's own EMA is not public). The controller gains are designed
+(:func:`~vlvl.tvc.control.ema_gains`, Eq. 3) for the load each leg actually drives: the engine's
+inertia about the gimbal axis of that leg, ``J = I_ii + m |r_CM x e_i|^2``, and the flex-seal bending
+stiffness and damping, reflected at the leg through its lever arm ``L_i = |dx_i/dbeta_i|`` at neutral
+(:func:`leg_loads`); the imposed loop is the bench's (``zeta = 0.7``, ``omega_n = 40.3 rad/s``).
 """
 from __future__ import annotations
 
@@ -43,9 +54,14 @@ import casadi as ca
 import numpy as np
 
 from ..core import Component, Parameter, RealInput, RealOutput, Slot
+from ..core.errors import ParameterError
 from ..multibody import CutJoint, FixedTranslation
+from .assemblies import EmaDrive, bench_gains, build_variant, rotating_inertia, variant_values
+from .compliance import StructuralCompliance
+from .control import EmaController
 from .interfaces import TvcContract
-from .engine import EmaIdealServo, EngineContract, EngineMultibody, EngineV1
+from .engine import EmaIdealServo, EngineContract, EngineMultibody, EngineV1, StrokeActuatorContract
+from .parameters import EmaBenchParameters
 from .geometry import CALLISTO_ANCHOR1, CALLISTO_ANCHOR2, CALLISTO_ATTACH1, CALLISTO_ATTACH2, TvcGeometry
 
 
@@ -225,3 +241,185 @@ class TvcSystemIdeal(TvcArchitecture):
         kw.setdefault("ema1", lambda: EngineMultibody(ema=EmaIdealServo))
         kw.setdefault("ema2", lambda: EngineMultibody(ema=EmaIdealServo))
         super().__init__(**kw)
+
+
+class EmaStrokeActuator(StrokeActuatorContract):
+    """A complete electro-mechanical actuator as the 1-D EMA of a TVC leg: an
+    :class:`~vlvl.tvc.assemblies.EmaDrive` (controller of Fig. 18, PDE, motor, MPT, structural
+    compliance, load sensor) between the leg's housing (``support``) and rod end (``flange_b``).
+
+    Ports
+    -----
+    x_ref : RealInput (m)
+        Stroke command (from the architecture's inverse kinematics).
+    flange_b, support : translational Flange
+        Rod end (engine attachment) and housing (anchorage).
+    tau_em : RealOutput (N.m); i_q : RealOutput (A)
+        The motor's electromagnetic torque and quadrature current (the architecture puts them on its
+        bus as ``tau_em<i>``, ``i_q<i>``).
+    bus : Bus
+        The drive's signals (:data:`~vlvl.tvc.interfaces.EMA_SIGNALS`).
+    Parameters (constructor keywords)
+    ---------------------------------
+    motor, mpt, pde : variant classes or instances
+        Default ``MotorL1``, ``MptFunctional``, ``PdeL2`` (the levels of ``TvcSystemV1``). A class is
+        built with the values of ``data`` for the parameters it declares; a motor and a PDE of
+        different interface families are refused (``SlotError`` naming both).
+    data : EmaBenchParameters
+        EMA data (default: the bench's).
+    M_s, K_s, D_s : float
+        Load driven by the actuator, reflected at its axis (kg, N/m, N.s/m), for the gain design
+        (:func:`~vlvl.tvc.control.ema_gains`). Default: the bench's engine (``data``).
+    forceFeedback : bool
+        Use the force feedback path of the controller.
+    """
+
+    partial = False
+
+    def __init__(self, motor=None, mpt=None, pde=None, data: EmaBenchParameters | None = None,
+                 M_s: float | None = None, K_s: float | None = None, D_s: float | None = None,
+                 forceFeedback: bool = False, **kw):
+        super().__init__(**kw)
+        from .motor import MotorL1
+        from .mpt import MptFunctional
+        from .pde import PdeL2
+        d = data if data is not None else EmaBenchParameters()
+        L2 = d.L_arm ** 2
+        M_s = d.M_s if M_s is None else float(M_s)
+        K_s = d.K_flexseal / L2 if K_s is None else float(K_s)
+        D_s = d.D_flexseal / L2 if D_s is None else float(D_s)
+        for name, val in (("M_s", M_s), ("K_s", K_s), ("D_s", D_s)):
+            if not (np.isfinite(val) and val >= 0.0) or (name == "M_s" and val <= 0.0):
+                raise ParameterError(f"{self._path_or_class(name)}: the reflected load must be finite and "
+                                     f"{'> 0' if name == 'M_s' else '>= 0'}, got {val!r}")
+        values = variant_values(d)
+        motor, mpt, pde = (build_variant(v, values) for v in (motor or MotorL1, mpt or MptFunctional,
+                                                              pde or PdeL2))
+        from .control import ema_gains
+        gains = ema_gains(d.zeta, d.omega_n, d.p, rotating_inertia(d, mpt), M_s, d.omega_i, K_s=K_s, D_s=D_s)
+        self.gains = gains
+        ff = {}
+        if forceFeedback:
+            M_m = rotating_inertia(d, mpt) * (2 * np.pi / d.p) ** 2
+            w_mode = float(np.sqrt(d.c_struct * (1.0 / M_m + 1.0 / M_s)))
+            ff = {"K_F": d.K_F, "w_f": d.w_f_ratio * w_mode, "zeta_f": d.zeta_f}
+        controller = EmaController(forceFeedback=bool(forceFeedback), **gains.as_params(), **ff)
+        compliance = StructuralCompliance(c=d.c_struct, d=d.d_struct)
+        self.drive = EmaDrive(motor=motor, mpt=mpt, pde=pde, controller=controller, compliance=compliance)
+        self.tau_em = RealOutput(unit="N.m", description="Electromagnetic torque of the motor")
+        self.i_q = RealOutput(unit="A", description="Quadrature current of the motor")
+        self.connect(self.x_ref, self.drive.x_ref)
+        self.connect(self.drive.flange_b, self.flange_b)
+        self.connect(self.drive.support, self.support)
+        self.connect(self.drive.bus, self.bus)
+        body = self.drive.ema.emaBody
+        self.connect(body.tau_em, self.tau_em)
+        self.connect(body.i_q, self.i_q)
+
+
+def leg_loads(geometry: TvcGeometry, m: float, r_CM, I_diag, K_bend: float, D_bend: float):
+    """Load of each TVC leg reflected at its actuator axis, for the EMA gain design.
+
+    Leg ``i`` drives the gimbal angle ``beta_i`` (about ``x`` for leg 1, ``y`` for leg 2) through the
+    lever arm ``L_i = |dx_i/dbeta_i|`` at neutral (:meth:`TvcGeometry.lever_arms`). The engine's
+    inertia about that gimbal axis is ``J_i = I_ii + m |r_CM x e_i|^2`` (parallel axes), the flex seal
+    gives ``K_bend`` and ``D_bend``; reflected: ``M_s = J_i / L_i^2``, ``K_s = K_bend / L_i^2``,
+    ``D_s = D_bend / L_i^2``.
+
+    Parameters
+    ----------
+    geometry : TvcGeometry
+    m : kg
+        Engine mass. r_CM : m (3), its CoM from the gimbal point (engine frame).
+    I_diag : kg.m2 (3)
+        ``I_11, I_22, I_33`` about the engine CoM.
+    K_bend, D_bend : N.m/rad, N.m.s/rad
+        Flex-seal bending stiffness and damping.
+
+    Returns
+    -------
+    list of dict
+        ``[{"M_s", "K_s", "D_s", "L", "J"}, ...]`` for legs 1 and 2.
+    """
+    r = np.asarray(r_CM, float)
+    arms = geometry.lever_arms()
+    out = []
+    for i, e in ((0, np.array([1.0, 0.0, 0.0])), (1, np.array([0.0, 1.0, 0.0]))):
+        L = float(arms[i])
+        if not L > 1e-9:
+            raise ParameterError(f"leg_loads: leg {i + 1} has no lever arm on beta{i + 1} (|dx/dbeta| = {L} m): "
+                                 f"check the attachment geometry")
+        J = float(I_diag[i]) + m * float(np.dot(np.cross(r, e), np.cross(r, e)))
+        out.append({"M_s": J / L ** 2, "K_s": K_bend / L ** 2, "D_s": D_bend / L ** 2, "L": L, "J": J})
+    return out
+
+
+def _engine_values(engine):
+    """``m, r_CM, (I_11, I_22, I_33), K_bend, D_bend`` of an engine instance, or of EngineV1's defaults."""
+    if engine is None or isinstance(engine, type) or not isinstance(engine, Component):
+        cls = engine if isinstance(engine, type) else EngineV1
+        get = lambda k: getattr(cls, k).default  # noqa: E731
+    else:
+        get = engine.parameter_value
+    try:
+        return (float(get("m")), [float(v) for v in get("r_CM")],
+                [float(get(k)) for k in ("I_11", "I_22", "I_33")], float(get("K_bend")), float(get("D_bend")))
+    except (AttributeError, KeyError) as exc:
+        raise ParameterError(f"TvcSystemEma: the engine {type(engine).__name__} does not declare the mass, inertia "
+                             f"and flex-seal parameters of EngineV1 needed by the EMA gain design ({exc})") from exc
+
+
+class TvcSystemEma(TvcArchitecture):
+    """TVC architecture whose legs carry complete EMAs (:class:`EmaStrokeActuator`) of the chosen levels.
+
+    Parameters (constructor keywords)
+    ---------------------------------
+    motor, mpt, pde : variant classes
+        Levels of both EMAs (defaults: those of :class:`TvcSystemV1`).
+    data : EmaBenchParameters
+        EMA data (default: the ``ema-step`` bench's, see the module docstring).
+    forceFeedback : bool
+        Force feedback in both EMA controllers.
+    The other keywords are :class:`TvcArchitecture`'s (``engine``, anchor and attachment points).
+    The controller gains of each leg are designed for its load (:func:`leg_loads`).
+    """
+
+    MOTOR = "MotorL1"
+    MPT = "MptFunctional"
+    PDE = "PdeL2"
+
+    def __init__(self, motor=None, mpt=None, pde=None, data: EmaBenchParameters | None = None,
+                 forceFeedback: bool = False, **kw):
+        import vlvl.tvc as tvc
+        motor = motor or getattr(tvc, self.MOTOR)
+        mpt = mpt or getattr(tvc, self.MPT)
+        pde = pde or getattr(tvc, self.PDE)
+        geo = TvcGeometry(anchor1=tuple(kw.get("anchor1", CALLISTO_ANCHOR1)),
+                          anchor2=tuple(kw.get("anchor2", CALLISTO_ANCHOR2)),
+                          attach1=tuple(kw.get("attach1", CALLISTO_ATTACH1)),
+                          attach2=tuple(kw.get("attach2", CALLISTO_ATTACH2)))
+        m, r, I, K, D = _engine_values(kw.get("engine"))
+        loads = leg_loads(geo, m, r, I, K, D)
+        for i, load in ((1, loads[0]), (2, loads[1])):
+            lk = {k: load[k] for k in ("M_s", "K_s", "D_s")}
+            kw.setdefault(f"ema{i}", lambda lk=lk: EngineMultibody(
+                ema=EmaStrokeActuator(motor=motor, mpt=mpt, pde=pde, data=data, forceFeedback=forceFeedback, **lk)))
+        super().__init__(**kw)
+        self.leg_loads = loads
+
+
+class TvcSystemV1(TvcSystemEma):
+    """``TvcSystemV1`` of the paper (Fig. 21): EM L1 (:class:`~vlvl.tvc.motor.MotorL1`), MPT functional
+    (:class:`~vlvl.tvc.mpt.MptFunctional`, Eq. 5), PDE L2 (:class:`~vlvl.tvc.pde.PdeL2`, Eq. 24) on
+    both legs, :class:`~vlvl.tvc.engine.EngineV1`. See :class:`TvcSystemEma` for the keywords."""
+
+    MOTOR, MPT, PDE = "MotorL1", "MptFunctional", "PdeL2"
+
+
+class TvcSystemV2(TvcSystemEma):
+    """``TvcSystemV2``, the most detailed TVC: EM L3 (:class:`~vlvl.tvc.motor_pmsm.MotorL3`), MPT advanced
+    (:class:`~vlvl.tvc.mpt.MptAdvanced`: Stribeck friction, backlash with preload), PDE L4
+    (:class:`~vlvl.tvc.pde_foc.PdeL4`: FOC, PWM, 3-phase two-level inverter; switching events at the
+    PWM frequency, so a flight with it is slow). See :class:`TvcSystemEma` for the keywords."""
+
+    MOTOR, MPT, PDE = "MotorL3", "MptAdvanced", "PdeL4"

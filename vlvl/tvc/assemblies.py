@@ -369,12 +369,9 @@ class EmaTestBench(Component):
         super().__init__(**kw)
         d = data if data is not None else EmaBenchParameters()
         self.data = d
-        values = {"J": d.J_rotor, "K_t": d.K_t, "p": d.p, "J_screw": d.J_screw, "m_nut": d.m_nut,
-                  "F_p": d.F_p, "c_ns": d.c_ns, "d_ns": d.d_ns, "F_cl": d.F_cl, "F_st": d.F_st,
-                  "d_st": d.d_st, "v_ref": d.v_ref, "k_e": d.c_ns / 2, "d_e": d.d_ns, "x0": d.x0,
-                  "w_i": d.w_i, "xi_i": d.xi_i}
+        values = variant_values(d)
         motor, mpt, pde = (_build(v, values) for v in (motor, mpt, pde))
-        J_m = d.J_rotor + (d.J_screw if "J_screw" in _collect(type(mpt), Parameter) else 0.0)
+        J_m = rotating_inertia(d, mpt)
         gains = bench_gains(d, J_m=J_m)
         ff = {}
         if forceFeedback:
@@ -395,6 +392,27 @@ def structural_mode_frequency(d: EmaBenchParameters) -> float:
     mass against each other on the structural spring, ``sqrt(c (1/M_m + 1/M_s))``."""
     M_m = (d.J_rotor + d.J_screw) * (2 * 3.141592653589793 / d.p) ** 2
     return (d.c_struct * (1.0 / M_m + 1.0 / d.M_s)) ** 0.5
+
+
+def variant_values(d: EmaBenchParameters) -> dict:
+    """Values of the variant parameters (motor, MPT, PDE) from a parameter set, by parameter name:
+    a variant class built with :func:`build_variant` gets those it declares."""
+    return {"J": d.J_rotor, "K_t": d.K_t, "p": d.p, "J_screw": d.J_screw, "m_nut": d.m_nut,
+            "F_p": d.F_p, "c_ns": d.c_ns, "d_ns": d.d_ns, "F_cl": d.F_cl, "F_st": d.F_st,
+            "d_st": d.d_st, "v_ref": d.v_ref, "k_e": d.c_ns / 2, "d_e": d.d_ns, "x0": d.x0,
+            "w_i": d.w_i, "xi_i": d.xi_i}
+
+
+def rotating_inertia(d: EmaBenchParameters, mpt) -> float:
+    """Rotating inertia on the motor shaft seen by the gain design (kg.m2): the rotor, plus the screw
+    when the MPT variant models it (declares ``J_screw``)."""
+    return d.J_rotor + (d.J_screw if "J_screw" in _collect(type(mpt), Parameter) else 0.0)
+
+
+def build_variant(variant, values: dict):
+    """Instantiate a variant class with the values of the parameters it declares (an instance is
+    returned unchanged)."""
+    return _build(variant, values)
 
 
 def _build(variant, values: dict):

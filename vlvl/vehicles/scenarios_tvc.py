@@ -57,18 +57,24 @@ class CallistoTvcFlight(Component):
 
     Parameters (constructor keywords)
     ---------------------------------
-    tvc : TVC variant for the vehicle's slot (default: ``Callisto(enable_tvc=True)``'s).
+    tvc : TVC variant for the vehicle's slot
+        Default :class:`~vlvl.tvc.architecture.TvcSystemV1` (EM L1, MPT functional, PDE L2).
+    vehicle : dict, optional
+        Further :class:`~vlvl.vehicles.Callisto` keywords (e.g. ``angles_start``, ``tanksAssembly``);
+        ``suppressSloshingInput``, ``tvc`` and ``r_0_start`` (``START_ALTITUDE`` above the origin)
+        are set here unless given.
     """
 
-    def __init__(self, tvc=None, **kw):
+    def __init__(self, tvc=None, vehicle=None, **kw):
         super().__init__(**kw)
         from ..blocks.sources import BooleanConstant
         from ..multibody import VectorConstant
+        # Callisto(enable_tvc=True) still selects NoTvc (vlvl/vehicles/callisto.py); the slot is filled
+        # explicitly with TvcSystemV1 until the vehicle does it itself
+        from ..tvc.architecture import TvcSystemV1
         vk = dict(suppressSloshingInput=True, r_0_start=[0.0, 0.0, START_ALTITUDE])
-        if tvc is not None:
-            vk["tvc"] = tvc
-        else:
-            vk["enable_tvc"] = True
+        vk.update(vehicle or {})
+        vk["tvc"] = TvcSystemV1 if tvc is None else tvc
         self.vehicle = Callisto(**vk)
         self.controller = TvcAttitudeController()
         self.noDeploy = BooleanConstant(k=False)

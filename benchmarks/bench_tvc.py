@@ -183,19 +183,24 @@ def phase_profile(model, dt_out=0.02):
         return W
 
     S.Simulation._call = timed
+    failure = None
+    t_start = time.perf_counter()
     try:
-        t_start = time.perf_counter()
         res = model.simulate(t_end=PHASES[-1][1], dt_out=dt_out)
-        total = time.perf_counter() - t_start
+        stats = res.stats
+    except vl.VlvlError as exc:          # reported: the profile up to the failure is still the answer
+        failure = str(exc).splitlines()[0]
+        stats = getattr(getattr(exc, "result", None), "stats", None) or {}
     finally:
         S.Simulation._call = orig
+    total = time.perf_counter() - t_start
     rows = []
     for t0, t1, name in PHASES:
         sel = [e for e in log if t0 <= e[0] < t1 or (t1 == PHASES[-1][1] and e[0] >= t1)]
         rows.append(dict(phase=name, t0=t0, t1=t1, ok_s=sum(e[1] for e in sel if e[2]),
                          failed_s=sum(e[1] for e in sel if not e[2]), calls=sum(1 for e in sel if e[2]),
                          failed=sum(1 for e in sel if not e[2]), steps=sum(e[3] for e in sel)))
-    return rows, total, res.stats
+    return rows, total, stats, failure
 
 
 def main(argv=None):
@@ -245,7 +250,7 @@ def main(argv=None):
         if args.phases and model_v1 is not None:
             print("\ncallisto-tvc (TvcSystemV1), full 50 s flight, IDAS calls by phase "
                   "(failed = attempts that IDAS gave up, retried by the simulator):")
-            rows, total, st = phase_profile(model_v1)
+            rows, total, st, failure = phase_profile(model_v1)
             print(f"{'phase':26s} {'t [s]':>11s} {'ok calls':>9s} {'wall ok':>9s} {'failed':>7s} "
                   f"{'wall failed':>11s} {'steps':>8s} {'wall/sim s':>10s}")
             for p in rows:
@@ -253,9 +258,12 @@ def main(argv=None):
                 print(f"{p['phase']:26s} {p['t0']:5.1f}-{p['t1']:<5.1f} {p['calls']:9d} {_fmt(p['ok_s']):>9s} "
                       f"{p['failed']:7d} {_fmt(p['failed_s']):>11s} {p['steps']:8d} "
                       f"{_fmt((p['ok_s'] + p['failed_s']) / (p['t1'] - p['t0'])):>10s}")
-            print(f"total wall {_fmt(total)} for 50 s (RTF {50.0 / total:.3g}); steps {st['steps']}, "
-                  f"events {st['events']}, option fallbacks {st['option_fallbacks']}")
-            out["phases_total_s"] = total
+            if failure:
+                print(f"FAILED after {_fmt(total)}: {failure}")
+            else:
+                print(f"total wall {_fmt(total)} for 50 s (RTF {50.0 / total:.3g}); steps {st.get('steps')}, "
+                      f"events {st.get('events')}, option fallbacks {st.get('option_fallbacks')}")
+            out["phases_total_s"], out["phases_failure"] = total, failure
     if args.json:
         with open(args.json, "w") as fh:
             json.dump(out, fh, indent=1, default=str)

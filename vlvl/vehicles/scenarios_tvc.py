@@ -7,7 +7,8 @@ thrust acts along the actual nozzle axis.
 Controller (:class:`TvcAttitudeController`): the PD law of
 :class:`~vlvl.vehicles.scenarios.AttitudeController` (same gains, limits and guidance); instead of
 deflecting the thrust vector in the engine frame it outputs the gimbal angles
-``beta1 = -delta_x``, ``beta2 = -delta_y`` (engine axis ``{sin beta2, -sin beta1 cos beta2,
+``beta1 = -delta_x``, ``beta2 = -delta_y``, zero during the coast (the gimbal is centred while the engine
+is off) (engine axis ``{sin beta2, -sin beta1 cos beta2,
 cos beta1 cos beta2}`` = the NoTvc thrust direction ``{-sin delta_y, sin delta_x cos delta_y, ...}``;
 ``vlvl/tvc/geometry.py``) and the thrust ``{0, 0, T}`` along the engine axis.
 
@@ -28,7 +29,9 @@ class TvcAttitudeController(AttitudeController):
     """:class:`~vlvl.vehicles.scenarios.AttitudeController` with gimbal outputs.
 
     Outputs in addition: ``beta1``, ``beta2`` (rad, gimbal commands about the engine frame's x and y,
-    ``-delta_x`` and ``-delta_y`` of the PD law) and ``ThrustEngine`` (N, 3: ``{0, 0, T}``, the thrust
+    ``-delta_x`` and ``-delta_y`` of the PD law in the powered phases and the thrust ramps, zero during
+    the coast (``suppressSloshing`` true, engine off): the EMAs centre the engine while it is off instead
+    of swinging it against the RCS) and ``ThrustEngine`` (N, 3: ``{0, 0, T}``, the thrust
     along the engine axis). ``Thrust`` keeps the NoTvc meaning (thrust vector deflected in F_S).
     """
 
@@ -46,8 +49,11 @@ class TvcAttitudeController(AttitudeController):
         tau_x = self.I_lat * (-self.kp * (phi - self.phi_ref) - self.kd * w[0])
         tau_y = self.I_lat * (-self.kp * (theta - self.theta_ref) - self.kd * w[1])
         scale = self.d_gimbal * self.T_ref * self.delta_max
-        self.eq(self.beta1, -self.delta_max * ca.tanh(tau_x / scale))
-        self.eq(self.beta2, -self.delta_max * ca.tanh(tau_y / scale))
+        # the gimbal is centred during the coast (engine off, the RCS holds the attitude): zero commands
+        # while suppressSloshing is true (from the end of the cut-off ramp to the re-ignition)
+        coast = self.suppressSloshing
+        self.eq(self.beta1, ca.if_else(coast, 0.0, -self.delta_max * ca.tanh(tau_x / scale)))
+        self.eq(self.beta2, ca.if_else(coast, 0.0, -self.delta_max * ca.tanh(tau_y / scale)))
         self.eq(self.ThrustEngine, ca.vertcat(0.0, 0.0, self.thrustMagnitude))
 
 

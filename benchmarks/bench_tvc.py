@@ -188,7 +188,7 @@ def phase_profile(model, dt_out=0.02):
     try:
         res = model.simulate(t_end=PHASES[-1][1], dt_out=dt_out)
         stats = res.stats
-    except vl.VlvlError as exc:          # reported: the profile up to the failure is still the answer
+    except (vl.VlvlError, RuntimeError) as exc:   # reported: the profile up to the failure is the answer
         failure = str(exc).splitlines()[0]
         stats = getattr(getattr(exc, "result", None), "stats", None) or {}
     finally:

@@ -37,10 +37,14 @@ def test_valid_combination_settles_within_one_percent(mpt, motor, pde):
         # at a few events per wall second with the current event iteration (hours); its behaviour is
         # checked on 3 ms in tests/tvc/test_pde_foc.py (L4 ~ L3, i_sq ripple)
         pytest.skip("PdeL4 over the 0.3 s bench step is too slow for the suite (see tests/tvc/test_pde_foc.py)")
-    if mpt == "MptAdvanced" and motor in ("MotorL2", "MotorL3"):
-        # (tvc-electric, integration note, open) the consistent initial point of MptAdvanced with the
-        # PMSM levels is not found (IDACalcIC: IDA_LINESEARCH_FAIL); to be fixed, see the report
-        pytest.skip("MptAdvanced with EM L2/L3: initialization fails (IDA_LINESEARCH_FAIL), open issue")
+    if mpt == "MptAdvanced" and motor == "MotorL2":
+        # (open) the stuck mode of the screw friction (the start: v_r = 0, locked) cannot be integrated
+        # with the lossless PMSM: the event localization of the break-away right after t = 0 fails on
+        # its first sub-interval with every IDAS option set (IDACalcIC: IDA_LINESEARCH_FAIL; also with
+        # F_cl = F_st = 0, F_p = 0, x0 = 0 or the continuous backlash, so neither the friction law nor
+        # the backlash causes it). MotorL3 (the same PMSM with its losses) runs: see the report
+        pytest.skip("MptAdvanced with EM L2: the locked-friction start does not integrate (IDA_LINESEARCH_FAIL), "
+                    "open issue")
     res = run(mpt=mpt, motor=motor, pde=pde, t_end=0.3)
     x = res["bus.x"]
     assert abs(res.final("bus.x") - STEP) < 0.01 * STEP

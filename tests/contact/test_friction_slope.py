@@ -100,3 +100,31 @@ def test_block_on_heaving_sloped_deck(mu):
         s_ref = 0.5 * G * (math.sin(ALPHA) - mu * math.cos(ALPHA)) * t ** 2 - mu * (h - h[0])
         assert np.all(np.diff(s_ref) >= 0) and s_ref[-1] > 0.3      # keeps sliding forward over the span
         assert s == pytest.approx(s_ref, rel=1e-4, abs=1e-7)
+
+
+def test_regularized_friction_slides_like_coulomb_and_creeps_when_it_would_stick():
+    """The regularized form (body points): sliding well above ``v_reg`` the acceleration is Coulomb's
+    ``g (sin - mu cos)``; where Coulomb sticks it creeps at the steady speed where
+    ``mu v / sqrt(v^2 + v_reg^2) = tan(alpha)``, i.e. ``v = v_reg tan / sqrt(mu^2 - tan^2)``."""
+    x_G, z_G = slope_axes(ALPHA)
+    v_reg = 0.01
+    # sliding (mu < tan alpha), started at 1 m/s down the slope: v(t) = 1 + a t, |v| >> v_reg
+    mu = 0.2
+    model = _block(mu, Ground(angles=[0.0, ALPHA, 0.0]), z_G, (0.0, 0.0, 0.0), v0=tuple(1.0 * x_G),
+                   tangential="regularized", v_reg=v_reg)
+    res = model.simulate(t_end=0.5, dt_out=0.01, rtol=1e-9, atol=1e-10)
+    v = np.column_stack([res[f"body.v_0[{k}]"] for k in (1, 2, 3)]) @ x_G
+    a = G * (math.sin(ALPHA) - mu * math.cos(ALPHA))
+    a_reg = a - G * mu * math.cos(ALPHA) * (1.0 / math.sqrt(1.0 + (v_reg / v[-1]) ** 2) - 1.0)
+    assert (v[-1] - v[-11]) / (res.t[-1] - res.t[-11]) == pytest.approx(a, rel=1e-3)
+    assert (v[-1] - v[-11]) / (res.t[-1] - res.t[-11]) == pytest.approx(a_reg, rel=2e-4)
+    assert res.events == [] or all("groundForce.brake" not in d for _, d in res.events)
+    # "stuck" (mu > tan alpha): creeps at the analytic speed
+    mu = 0.5
+    model = _block(mu, Ground(angles=[0.0, ALPHA, 0.0]), z_G, (0.0, 0.0, 0.0),
+                   tangential="regularized", v_reg=v_reg)
+    res = model.simulate(t_end=1.0, dt_out=0.01, rtol=1e-9, atol=1e-10)
+    v = np.column_stack([res[f"body.v_0[{k}]"] for k in (1, 2, 3)]) @ x_G
+    ta = math.tan(ALPHA)
+    assert v[-1] == pytest.approx(v_reg * ta / math.sqrt(mu ** 2 - ta ** 2), rel=1e-4)
+    assert -res["groundForce.f_t[1]"][-1] == pytest.approx(M * G * math.sin(ALPHA), rel=1e-4)

@@ -22,7 +22,9 @@ INPUTS = {"Thrust": [0.0, 0.0, 0.0], "beta1": 0.0, "beta2": 0.0, "deployCmd": 0,
 @pytest.fixture(scope="module")
 def skirt_model():
     pts = skirt_and_side_points(RADIUS, n_ring=N_RING)
-    veh = Callisto(tanksAssembly=NoTanks(), contact=ContactPoints(nFeet=0, r_points=pts, c_body=C_BODY),
+    # the body points with the stick/slip brakes on a 1 kg patch (the default for body points is regularized)
+    veh = Callisto(tanksAssembly=NoTanks(), contact=ContactPoints(nFeet=0, r_points=pts, c_body=C_BODY,
+                                                                   bodyTangential="compliant", m_patch=1.0),
                    r_0_start=[0.0, 0.0, 0.01], v_0_start=[0.0, 0.0, -0.5])
     return vl.compile(veh)
 

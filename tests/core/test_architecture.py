@@ -194,7 +194,9 @@ def test_component_arrays_use_one_based_paths():
     # undamped chain: total energy is conserved
     e = sum(0.5 * res[f"mass[{i}].v"] ** 2 for i in range(1, 5)) + \
         sum(0.5 * 100.0 * res[f"spring[{i}].s_rel"] ** 2 for i in range(1, 5))
-    assert np.max(np.abs(e - e[0])) / e[0] < 1e-6
+    # BDF is slightly dissipative: at rtol 1e-8 the drift over 2 s is 0.9e-6 .. 1.7e-6 depending on the
+    # start-up of IDAS (IDACalcIC trial step); a wrong spring or mass law gives O(1)
+    assert np.max(np.abs(e - e[0])) / e[0] < 5e-6
 
 
 def test_conditional_component_exists_only_when_enabled():

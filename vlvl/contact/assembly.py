@@ -9,8 +9,9 @@ Every point is a :class:`~vlvl.contact.GroundForce` on the :class:`~vlvl.contact
   ground.
 
 Foot and body points have their own normal law (``c_foot``, ``d_foot`` / ``c_body``, ``d_body``) and
-friction coefficient; the tangential form is compliant (a patch per point) so that any number of points
-may stick at once. Contact reactions go into the ground (prescribed motion); ``frame_ground`` carries
+friction coefficient. The feet have the compliant tangential form (a patch per point with the stick/slip
+brakes) so that any number of them may stick at once; the body points have regularized Coulomb
+friction by default (``bodyTangential``): no states and no events while the body is in the air. Contact reactions go into the ground (prescribed motion); ``frame_ground`` carries
 no load.
 
 Bus signals (also outputs of the assembly)
@@ -76,7 +77,11 @@ class ContactPoints(ContactContract):
     mu_foot, mu_body : 1 (structural)
         Sliding friction coefficients (constant).
     m_patch : kg, c_t : N/m, d_t : N.s/m
-        Patch mass and tangential tie of every point (``d_t < 0``: critical for the patch).
+        Patch mass and tangential tie of the feet (``d_t < 0``: critical for the patch).
+    bodyTangential : structural
+        Tangential law of the body points: ``"regularized"`` (default: regularized Coulomb friction,
+        no states, no events; the body touches only when the vehicle tips over) or ``"compliant"``
+        (the feet's stick/slip brakes on a patch).
     """
 
     partial = False
@@ -88,9 +93,11 @@ class ContactPoints(ContactContract):
     d_body = Parameter(4.0e4, unit="N.s/m", min=0.0, description="Normal damping of a body point")
     mu_foot = Parameter(0.5, structural=True, description="Sliding friction coefficient of a foot")
     mu_body = Parameter(0.4, structural=True, description="Sliding friction coefficient of a body point")
-    m_patch = Parameter(1.0, unit="kg", min=0.0, description="Contact patch mass")
+    m_patch = Parameter(0.01, unit="kg", min=0.0, description="Contact patch mass (inertia only; small: an ideal patch)")
     c_t = Parameter(2.0e6, unit="N/m", min=0.0, description="Tangential tie stiffness")
     d_t = Parameter(-1.0, unit="N.s/m", description="Tangential tie damping (< 0: critical for the patch)")
+    bodyTangential = Parameter("regularized", structural=True,  # noqa: N815
+                               description="Tangential law of the body points ('regularized' or 'compliant')")
 
     def __init__(self, **kw):
         super().__init__(**kw)
@@ -114,8 +121,10 @@ class ContactPoints(ContactContract):
                 self.connect(port, gf.frame_a)
         if pts:
             self.mount = [FixedTranslation(r=p) for p in pts]
+            body_tie = dict(tie, tangential=self.bodyTangential) if self.bodyTangential != "regularized" else \
+                dict(tangential="regularized")
             self.point = [GroundForce(c=self.c_body, d=self.d_body, mu_pos=((0.0, float(self.mu_body)),),
-                                      fn_max=fn_scale, **tie) for _ in pts]
+                                      fn_max=fn_scale, **body_tie) for _ in pts]
             for mnt, gf in zip(self.mount, self.point):
                 self.connect(self.frame_struct, mnt.frame_a)
                 self.connect(mnt.frame_b, gf.frame_a)
@@ -143,6 +152,10 @@ class ContactPoints(ContactContract):
         Z = ca.SX.zeros(3)
         self.eq(self.frame_ground.f, Z)
         self.eq(self.frame_ground.t, Z)
+        if not len(self.r_points):
+            # feet only: the feet's loads reach the structure through the legs, nothing through F_S here
+            self.eq(self.frame_struct.f, Z)
+            self.eq(self.frame_struct.t, Z)
         feet = list(self.foot) if int(self.nFeet) else []
         pts = list(self.point) if len(self.r_points) else []
         total = ca.SX(0.0)

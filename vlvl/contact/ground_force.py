@@ -28,6 +28,12 @@ Tangential formulation (structural ``tangential``):
     algebraic (acceleration-level) constraint on the body that carries the point, with the friction
     force as its multiplier. Exact, and right for one contact point per body. Several stuck points
     on one rigid body over-constrain it (a statically indeterminate table): use ``"compliant"``.
+``"regularized"``
+    No brakes and no states: isotropic Coulomb friction regularized at low speed,
+    ``f_t = -mu(0) f_n v_t / sqrt(|v_t|^2 + v_reg^2)`` (a circle, not the brakes' square). It has
+    no stick phase (a point under a tangential load creeps at a speed of order ``v_reg``) and no
+    events, and costs almost nothing while out of contact: meant for the many body points of a
+    vehicle that touch only when it tips over (:class:`~vlvl.contact.ContactPoints` uses it there).
 ``"compliant"`` (default)
     Each point has a contact patch on the surface: two position states ``q`` and velocities ``u``
     (in ``F_G``), mass ``m_patch`` (inertia only, no weight), tied to the point by a tangential
@@ -63,7 +69,7 @@ from ..multibody.frames import Frame_a, ddt
 from .ground import Ground
 
 DAMPING_LAWS = ("limited", "linear")
-TANGENTIAL = ("compliant", "rigid")
+TANGENTIAL = ("compliant", "rigid", "regularized")
 
 
 class GroundBrake(_FrictionStates):
@@ -120,7 +126,9 @@ class GroundForce(Component):
     v_small : m/s
         Brake velocity reversal threshold (MSL).
     tangential : structural
-        ``"compliant"`` (default) or ``"rigid"``.
+        ``"compliant"`` (default), ``"rigid"`` or ``"regularized"``.
+    v_reg : m/s
+        Regularization speed of the regularized form.
     m_patch : kg, c_t : N/m, d_t : N.s/m
         Patch mass and tangential tie of the compliant form (``d_t`` < 0: critical damping).
     Variables
@@ -141,10 +149,11 @@ class GroundForce(Component):
     peak = Parameter(1.0, unit="1", min=1.0, description="Static over sliding friction at v = 0")
     fn_max = Parameter(1.0e4, unit="N", min=0.0, description="Normal force at f_normalized = 1")
     v_small = Parameter(1e-3, unit="m/s", description="Relative velocity near to zero (brakes)")
-    tangential = Parameter("compliant", structural=True, description="'compliant' (patch) or 'rigid'")
+    tangential = Parameter("compliant", structural=True, description="'compliant' (patch), 'rigid' or 'regularized'")
     m_patch = Parameter(0.1, unit="kg", min=0.0, description="Patch mass (compliant form)")
     c_t = Parameter(1.0e6, unit="N/m", min=0.0, description="Tangential tie stiffness (compliant form)")
     d_t = Parameter(-1.0, unit="N.s/m", description="Tangential tie damping (< 0: critical)")
+    v_reg = Parameter(0.01, unit="m/s", min=0.0, description="Regularization speed (regularized form)")
 
     p = Variable(unit="m", shape=(3,), description="Contact point in the ground frame")
     v_rel = Variable(unit="m/s", shape=(3,), description="Velocity of the contact point in the ground frame")
@@ -161,9 +170,10 @@ class GroundForce(Component):
         if self.tangential not in TANGENTIAL:
             raise ParameterError(f"{self._path_or_class('tangential')}: {self.tangential!r}; choose one of "
                                  f"{TANGENTIAL}")
-        brake = dict(mu_pos=self.mu_pos, peak=self.peak, v_small=self.v_small)
-        self.brake_n1 = GroundBrake(**brake)
-        self.brake_n2 = GroundBrake(**brake)
+        if self.tangential != "regularized":
+            brake = dict(mu_pos=self.mu_pos, peak=self.peak, v_small=self.v_small)
+            self.brake_n1 = GroundBrake(**brake)
+            self.brake_n2 = GroundBrake(**brake)
         if self.tangential == "compliant":
             m_p = self.parameter_value("m_patch")
             if isinstance(m_p, (int, float)) and m_p <= 0.0:
@@ -191,10 +201,18 @@ class GroundForce(Component):
         # n is structural: the linear law has no power of delta (its derivatives at delta = 0 are exact)
         pen = ca.fmax(delta, 0.0)
         f_c = ca.if_else(inside, self.c * (pen if float(self.n) == 1.0 else ca.constpow(pen, float(self.n))), 0.0)
-        f_d = self.d * ddelta
+        # out of contact the damping term is zero, so that its clipping relations raise no events
+        # while the point moves in the air
+        f_d = ca.if_else(inside, self.d * ddelta, 0.0)
         if self.dampingLaw == "limited":
             f_d = ca.if_else(f_d > f_c, f_c, ca.if_else(f_d < -f_c, -f_c, f_d))
         self.eq(self.f_n, ca.if_else(inside, f_c + f_d, 0.0))
+        if self.tangential == "regularized":
+            mu0 = float(interp_linear(0.0, self.mu_pos))
+            vt = ca.vertcat(self.v_rel[on1], self.v_rel[on2])
+            f_t = -mu0 * self.f_n * vt / ca.sqrt(ca.dot(vt, vt) + self.v_reg ** 2)
+            self._write_forces(fa, g, off, on1, on2, f_t)
+            return
         # tangential laws: two brakes pressed by the normal force while in contact
         f_normalized = ca.if_else(self.contact, self.f_n / self.fn_max, 0.0)
         brakes = (self.brake_n1, self.brake_n2)
@@ -217,7 +235,13 @@ class GroundForce(Component):
                 self.eq(b.v, u[i])
                 self.eq(b.a, self.der(u[i]))
                 self.eq(self.m_patch * b.a, -f_tie[i] - b.f)
-            f_t = f_tie
+            # in the air the patch only follows the point (its tie force does not load the point,
+            # which would otherwise carry a stiff little mass on a spring through every manoeuvre)
+            f_t = ca.if_else(self.contact, f_tie, ca.SX.zeros(2))
+        self._write_forces(fa, g, off, on1, on2, f_t)
+
+    def _write_forces(self, fa, g, off, on1, on2, f_t):
+        """Tangential force output and the cut force/torque of ``frame_a`` (see the module docstring)."""
         self.eq(self.f_t, f_t)
         e = [ca.SX.zeros(3) for _ in range(3)]
         for k in range(3):

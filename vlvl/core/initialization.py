@@ -18,6 +18,12 @@ from .declarations import numeric_array
 from .errors import InitializationError
 
 
+
+def _norm(x) -> float:
+    """Euclidean norm that returns inf (no overflow warning) for a residual too large to square."""
+    with np.errstate(over="ignore", invalid="ignore"):
+        return float(np.linalg.norm(x))
+
 def _sparse(dm):
     """CasADi DM (sparse) -> scipy CSC."""
     sp_ = dm.sparsity()
@@ -131,9 +137,9 @@ def solve_initial(model, p, d, u, t0, w_start, fixed, max_iter=60, tol=1e-10):
                 continue
             if not np.all(np.isfinite(sol)):
                 continue
-            kkt_res = np.linalg.norm(K @ sol - rhs)
+            kkt_res = _norm(K @ sol - rhs)
             big = nf > 0 and np.max(np.abs(sol[:nf])) > 1e8 * max(1.0, np.max(np.abs(Fn)) if Fn.size else 1.0)
-            if kkt_res <= 1e-8 * max(1.0, np.linalg.norm(rhs)) and not big:
+            if kkt_res <= 1e-8 * max(1.0, _norm(rhs)) and not big:
                 y = sol[:nf]
                 break
         if y is None:
@@ -141,7 +147,7 @@ def solve_initial(model, p, d, u, t0, w_start, fixed, max_iter=60, tol=1e-10):
         dw = s * y
         # damped step on the scaled residual norm
         step = 1.0
-        base = np.linalg.norm(F / scale_rows)
+        base = _norm(F / scale_rows)
         w_full = w.copy()
         w_full[free] += dw
         last_full = w_full
@@ -150,7 +156,7 @@ def solve_initial(model, p, d, u, t0, w_start, fixed, max_iter=60, tol=1e-10):
             wt[free] += step * dw
             Ft = np.concatenate([np.asarray(model.f_res(wt, p, d, u, t0)).ravel(),
                                  np.asarray(model.f_init_eq(wt, p, d, u, t0)).ravel()])
-            if np.all(np.isfinite(Ft)) and np.linalg.norm(Ft / scale_rows) < (1 - 1e-4 * step) * base + 1e-300:
+            if np.all(np.isfinite(Ft)) and _norm(Ft / scale_rows) < (1 - 1e-4 * step) * base + 1e-300:
                 break
             step *= 0.5
         if not np.all(np.isfinite(Ft)):

@@ -380,6 +380,12 @@ class Model:
             return self._integrators[key]
         dae = self._dae_function(dummies)
         opts = dict(opts_key)
+        if opts.get("calc_ic", True) and "first_time" not in opts:
+            # IDACalcIC takes its trial step from the first requested time; by default that is the
+            # end of the whole call, so its line search failed on long calls over stiff models
+            # (a consistent point, IDA_LINESEARCH_FAIL). The first output point (one unit of
+            # scaled time) makes it independent of the call's length.
+            opts["first_time"] = 1.0 / n_out
         integ = ca.integrator(f"idas_{n_out}", "idas", dae, 0.0, [float(k + 1) for k in range(n_out)], opts)
         self.build_counts["integrators"] += 1
         self._integrators[key] = integ

@@ -41,6 +41,12 @@ from .time_events import TimeRelations
 _LEVELS = (1, 2, 4, 8, 16, 32, 64, 128, 256, 512, 1024)
 
 
+
+def _norm(x) -> float:
+    """Euclidean norm that returns inf (no overflow warning) for a residual too large to square."""
+    with np.errstate(over="ignore", invalid="ignore"):
+        return float(np.linalg.norm(x))
+
 def _level_floor(n):
     """Largest chunk length in _LEVELS not above n (one cached integrator per length)."""
     return max(k for k in _LEVELS if k <= n)
@@ -266,7 +272,7 @@ class Simulation:
         self._stderr = _StderrCapture()
         self.stats = {"steps": 0, "residual_evaluations": 0, "jacobian_evaluations": 0, "integrator_calls": 0,
                       "events": 0, "state_events": 0, "time_events": 0, "event_iterations": 0,
-                      "state_reselections": 0, "robust_calls": 0, "option_fallbacks": 0,
+                      "state_reselections": 0, "robust_calls": 0, "option_fallbacks": 0, "calc_ic_shortenings": 0,
                       "silent_relation_updates": 0, "input_breakpoints": 0, "time_in_idas": 0.0}
         L = model.layout
         self.nv, self.nr, self.nc = len(L.dv), len(L.r), len(L.c)
@@ -574,7 +580,7 @@ class Simulation:
         if had_event or not selection_ok:
             self._maybe_reselect(t, w, d)
         if not had_event and complete:
-            self.cur_chunk = min(2 * self.cur_chunk, self.chunk)
+            self.cur_chunk = min(2 * self.cur_chunk, self.chunk, getattr(self, "_ic_chunk_cap", self.chunk))
         else:
             self.cur_chunk = min(16, self.chunk)
 
@@ -713,6 +719,14 @@ class Simulation:
             except RuntimeError as exc:
                 err = err or exc
                 self._last_solver_text = self._stderr.last_text() or getattr(self, "_last_solver_text", "")
+                if "IDACalcIC" in str(exc) and len(pts) > 16 and k == 0:
+                    # IDACalcIC sizes its trial step on the call's span: over a long stretch its line
+                    # search can fail on a point that is consistent (stiff penalty and latch laws); a
+                    # shorter stretch (tried by _integrate) succeeds where the fallbacks without
+                    # CalcIC would crawl. Later stretches are capped at that length.
+                    self._ic_chunk_cap = max(16, len(pts) // 2)
+                    self.stats["calc_ic_shortenings"] += 1
+                    raise
                 continue
             if k:
                 self.stats["option_fallbacks"] += k
@@ -992,13 +1006,13 @@ class Simulation:
                 step = spla.splu(A).solve(-F / rs) * cs
             except RuntimeError:
                 break
-            base = np.linalg.norm(F / rs)
+            base = _norm(F / rs)
             lam = 1.0
             for _ in range(20):
                 wt = w.copy()
                 wt[alg_idx] += lam * step
                 Ft = self._res(wt, self.p, d, u, t)
-                if np.all(np.isfinite(Ft)) and np.linalg.norm(Ft / rs) < (1 - 1e-4 * lam) * base + 1e-300:
+                if np.all(np.isfinite(Ft)) and _norm(Ft / rs) < (1 - 1e-4 * lam) * base + 1e-300:
                     break
                 lam *= 0.5
                 if lam < 1.0 and err < 1e-11:

@@ -42,8 +42,11 @@ slot explicitly). ``enableLegs=True`` fills ``legsAssembly`` with :func:`callist
 ``docs/legs.md``); ``False`` gives ``NoLegs``. ``enableLegs`` defaults to ``False``: the four closed
 leg loops multiply the compile time of the vehicle (measured in ``docs/legs.md``), and the
 phases that do not deploy the legs (ascent, slosh studies, FMU export) do not need them; the
-deployment and touchdown scenarios ask for them (``Callisto(enable_legs=True)``). The TVC library
-is a later issue: ``enableTvc`` selects ``NoTvc`` until it exists.
+deployment and touchdown scenarios ask for them (``Callisto(enable_legs=True)``). Likewise
+``enableTvc=True`` fills ``tvc`` with :class:`~vlvl.tvc.architecture.TvcSystemV1` (two EMAs, EM L1,
+MPT functional, PDE L2, paper Fig. 21) and ``False`` (the default, so that the flights that study
+other effects keep their cost; ``benchmarks/bench_tvc.py`` measures it) gives ``NoTvc``, the
+ideal gimbal of the thrust input.
 
 Legs and dry mass: the assumed dry body (2600 kg) is the whole dry vehicle *with its legs stowed*.
 When a ``LegsAssembly`` fills the slot, its legs are separate bodies, so the ``dryBody`` keeps the
@@ -185,7 +188,7 @@ class Callisto(GenericVehicle):
     R_RCS = [0.0, 0.0, 8.5]
 
     enableLegs = Parameter(False, structural=True, description="Include the landing legs")  # noqa: N815
-    enableTvc = Parameter(True, structural=True, description="Include the TVC system")  # noqa: N815
+    enableTvc = Parameter(False, structural=True, description="Include the TVC system (TvcSystemV1)")  # noqa: N815
 
     def __init__(self, enable_legs=None, enable_tvc=None, dryBody=None, load=None, **kw):  # noqa: N803
         for alias, name, value in (("enable_legs", "enableLegs", enable_legs),
@@ -209,6 +212,10 @@ class Callisto(GenericVehicle):
             dry = dict(self.DRY_BODY)
             dry.update(dryBody or {})
             dryBody = dry_body_without_legs(dry, legs)  # noqa: N806
-        # enableTvc = False always selects NoTvc; True will select TvcSystemV1 once it exists (later issue)
-        kw.setdefault("tvc", NoTvc)
+        if "tvc" not in kw:
+            if bool(kw.get("enableTvc", type(self).enableTvc.default)):
+                from ..tvc.architecture import TvcSystemV1
+                kw["tvc"] = TvcSystemV1
+            else:
+                kw["tvc"] = NoTvc
         super().__init__(dryBody=dryBody, **kw)

@@ -75,12 +75,12 @@ class CallistoTvcFlight(Component):
         super().__init__(**kw)
         from ..blocks.sources import BooleanConstant
         from ..multibody import VectorConstant
-        # Callisto(enable_tvc=True) still selects NoTvc (vlvl/vehicles/callisto.py); the slot is filled
-        # explicitly with TvcSystemV1 until the vehicle does it itself
-        from ..tvc.architecture import TvcSystemV1
         vk = dict(suppressSloshingInput=True, r_0_start=[0.0, 0.0, START_ALTITUDE])
         vk.update(vehicle or {})
-        vk["tvc"] = TvcSystemV1 if tvc is None else tvc
+        if tvc is None:
+            vk["enable_tvc"] = True         # TvcSystemV1
+        else:
+            vk["tvc"] = tvc
         self.vehicle = Callisto(**vk)
         self.controller = TvcAttitudeController()
         self.noDeploy = BooleanConstant(k=False)

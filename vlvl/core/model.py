@@ -24,6 +24,12 @@ from .errors import ArgumentError, ModelDefinitionError, ParameterError, check_w
 VariableInfo = namedtuple("VariableInfo", "name kind unit description")
 
 
+#: First requested time handed to IDACalcIC, in units of scaled time (output intervals); see
+#: Model.integrator. Measured on callisto-touchdown: the end of the call (IDAS's default) failed its
+#: line search on consistent points; one unit failed after some contact events; 1e-3 passed.
+FIRST_TIME_UNITS = 1e-3
+
+
 @dataclass
 class SymbolLayout:
     """Symbol vectors of a compiled model (all SX column vectors)."""
@@ -383,9 +389,9 @@ class Model:
         if opts.get("calc_ic", True) and "first_time" not in opts:
             # IDACalcIC takes its trial step from the first requested time; by default that is the
             # end of the whole call, so its line search failed on long calls over stiff models
-            # (a consistent point, IDA_LINESEARCH_FAIL). The first output point (one unit of
-            # scaled time) makes it independent of the call's length.
-            opts["first_time"] = 1.0 / n_out
+            # (a consistent point, IDA_LINESEARCH_FAIL). A short horizon (FIRST_TIME_UNITS) makes
+            # it independent of the call's length.
+            opts["first_time"] = FIRST_TIME_UNITS / n_out
         integ = ca.integrator(f"idas_{n_out}", "idas", dae, 0.0, [float(k + 1) for k in range(n_out)], opts)
         self.build_counts["integrators"] += 1
         self._integrators[key] = integ

@@ -871,11 +871,16 @@ class Simulation:
         for level in range(40):
             try:
                 W = self._call_robust(a, wa, d, pts)
-            except RuntimeError:
+            except RuntimeError as exc:
                 if len(pts) > 1:          # the sub-grid reaches into a region the frozen mode cannot
                     pts = pts[:1]         # integrate: bracket with the first point only
                     continue
-                raise
+                if found is not None:     # the crossing is bracketed already: take the bracket's end
+                    return found
+                msg = self._model_time_text(str(exc))
+                detail = re.findall(r'(IDA_\w+|"[A-Z_]+")', msg)
+                self._fail(f"IDAS could not integrate while locating an event in [{a:.9g}, {b:.9g}] s "
+                           f"({', '.join(detail[:2]) or msg.strip().splitlines()[-1]})", a, wa, d, self.u_chunk, exc)
             tk = np.concatenate([[a], pts])
             Wk = np.concatenate([wa[:, None], W], axis=1)
             G, GD = self._indicators(Wk, d, tk)

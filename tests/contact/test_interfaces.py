@@ -58,3 +58,15 @@ def test_ground_frame_follows_the_prescribed_deck_motion():
     assert res["ground.frame_b.R[2,3]"] == pytest.approx(np.sin(phi), abs=1e-12)
     assert res["ground.frame_b.w[1]"] == pytest.approx(roll * w * np.cos(w * t), abs=1e-12)
     assert res["ground.frame_b.z[1]"] == pytest.approx(-roll * w ** 2 * np.sin(w * t), abs=1e-12)
+
+
+def test_ground_declares_its_slab_for_the_3d_scene():
+    import vlvl as vl
+    from .models import PointOnGround
+    model = vl.compile(PointOnGround(r_0=(0.0, 0.0, 1.0)))
+    frames = {vf.frame: (path, vf) for path, vf in model.flat.visuals}
+    path, vf = frames["ground"]
+    assert path == "ground" and vf.parent == "world"
+    assert vf.translation == ("frame_b.r_0[1]", "frame_b.r_0[2]", "frame_b.r_0[3]")
+    res = model.simulate(t_end=0.01, dt_out=0.01)
+    assert res["ground.frame_b.r_0[3]"][-1] == 0.0

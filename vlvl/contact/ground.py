@@ -94,6 +94,17 @@ class Ground(Environment):
         k = int(self.offGroundAxis) - 1
         return k, (k + 1) % 3, (k + 2) % 3
 
+    def visuals(self) -> list:
+        """3-D playback (:mod:`vlvl.buses.visuals`): the frame ``ground`` at the origin of ``F_G``
+        (``frame_b.r_0``, so a heaving deck moves) with a 40 m x 40 m slab whose top face is the
+        surface. Drawn with the world's orientation: a slope or a rolling deck shows its position,
+        not its tilt."""
+        from ..buses.visuals import Shape, VisualFrame
+        return [VisualFrame("ground", "world", tuple(f"frame_b.r_0[{i}]" for i in (1, 2, 3)),
+                            shapes=(Shape("box", (40.0, 40.0, 0.1), offset=(0.0, 0.0, -0.05),
+                                          color=(0.45, 0.42, 0.38, 0.6)),),
+                            meta={"moving": str(bool(self.moving))})]
+
     def kinematics(self, t) -> dict:
         """Kinematics of ``F_G`` at time ``t`` (SX; inside equations): r_0, R, v_0, w, a_0, z."""
         R0 = axes_rotations(tuple(self.sequence), [float(a) for a in self.angles])

@@ -24,10 +24,13 @@ from .errors import ArgumentError, ModelDefinitionError, ParameterError, check_w
 VariableInfo = namedtuple("VariableInfo", "name kind unit description")
 
 
-#: First requested time handed to IDACalcIC, in units of scaled time (output intervals); see
-#: Model.integrator. Measured on callisto-touchdown: the end of the call (IDAS's default) failed its
-#: line search on consistent points; one unit failed after some contact events; 1e-3 passed.
-FIRST_TIME_UNITS = 1e-3
+#: IDACalcIC horizons of the simulator's fallbacks, in output intervals (option ``ic_horizon`` of an
+#: option set; see Model.integrator). Without it CalcIC takes its trial step from the end of the call
+#: (IDAS's default, best where it works: one interval as the default made a TVC rig's restarts fail and
+#: crawl on the fallbacks); on callisto-touchdown that failed its line search on consistent points after
+#: contact events, one interval failed after some more, 1e-3 passed.
+IC_HORIZONS = (1.0, 1e-3)
+IC_HORIZON_SHORT = IC_HORIZONS[-1]
 
 
 @dataclass
@@ -386,12 +389,13 @@ class Model:
             return self._integrators[key]
         dae = self._dae_function(dummies)
         opts = dict(opts_key)
-        if opts.get("calc_ic", True) and "first_time" not in opts:
+        horizon = opts.pop("ic_horizon", None)
+        if horizon is not None and opts.get("calc_ic", True) and "first_time" not in opts:
             # IDACalcIC takes its trial step from the first requested time; by default that is the
-            # end of the whole call, so its line search failed on long calls over stiff models
-            # (a consistent point, IDA_LINESEARCH_FAIL). A short horizon (FIRST_TIME_UNITS) makes
-            # it independent of the call's length.
-            opts["first_time"] = FIRST_TIME_UNITS / n_out
+            # end of the whole call, so its line search can fail on long calls over stiff models
+            # (a consistent point, IDA_LINESEARCH_FAIL). A horizon in output intervals makes it
+            # independent of the call's length (fallbacks of the simulator: IC_HORIZONS).
+            opts["first_time"] = horizon / n_out
         integ = ca.integrator(f"idas_{n_out}", "idas", dae, 0.0, [float(k + 1) for k in range(n_out)], opts)
         self.build_counts["integrators"] += 1
         self._integrators[key] = integ

@@ -258,7 +258,11 @@ class Simulation:
         # near zero (weight 1/atol) it fails for every h down to hmin (IDA_ERR_FAIL at t = 0).
         # The order that worked is kept on the model, so later runs start with it.
         no_ic = tuple((k, False if k == "calc_ic" else v) for k, v in self.opts_key)
-        self.opts_fallbacks = (no_ic, self.opts_key + (("suppress_algebraic", True),),
+        # (0) IDACalcIC with shorter horizons first (IC_HORIZONS output intervals): after contact
+        # events its line search failed on consistent points with the default horizon.
+        from .model import IC_HORIZON_SHORT, IC_HORIZONS
+        self._ic_short = IC_HORIZON_SHORT
+        self.opts_fallbacks = (*(self.opts_key + (("ic_horizon", h),) for h in IC_HORIZONS), no_ic, self.opts_key + (("suppress_algebraic", True),),
                                no_ic + (("suppress_algebraic", True),))
         order_key = ("opts_order", self.opts_key)
         if order_key not in model._integrators:
@@ -719,9 +723,10 @@ class Simulation:
             except RuntimeError as exc:
                 err = err or exc
                 self._last_solver_text = self._stderr.last_text() or getattr(self, "_last_solver_text", "")
-                if "IDACalcIC" in str(exc) and len(pts) > 16 and k == 0:
-                    # IDACalcIC sizes its trial step on the call's span: over a long stretch its line
-                    # search can fail on a point that is consistent (stiff penalty and latch laws); a
+                if "IDACalcIC" in str(exc) and len(pts) > 16 and dict(opts).get("ic_horizon") == self._ic_short:
+                    # IDACalcIC failed with the shortest horizon too (the longer ones were tried
+                    # first, or it is the sticky choice): over a long stretch its line search can
+                    # fail on a point that is consistent (stiff penalty and latch laws); a
                     # shorter stretch (tried by _integrate) succeeds where the fallbacks without
                     # CalcIC would crawl. Later stretches are capped at that length.
                     self._ic_chunk_cap = max(16, len(pts) // 2)

@@ -181,7 +181,14 @@ def test_laws_and_their_text_form():
     assert abs(np.corrcoef(z.T)[0, 1] - 0.8) < 0.03
     assert parse("uniform(1, 2)") == Uniform(1.0, 2.0)
     assert parse("tnormal(0, 1, -1, 1)") == TruncatedNormal(0.0, 1.0, -1.0, 1.0)
-    for bad in ("gauss(1, 2)", "normal(1)", "normal(1, -2)", "uniform(2, 1)", "normal(a, 1)", "choice()"):
+    c = parse("correlated(237, 43; 23.7, 4.3; 1)")            # text form: means; stds; rho
+    assert isinstance(c, Correlated)
+    np.testing.assert_allclose(c.cov, [[23.7 ** 2, 23.7 * 4.3], [23.7 * 4.3, 4.3 ** 2]])
+    w = np.array([c.draw(rng) for _ in range(2000)])
+    np.testing.assert_allclose(w[:, 1] / w[:, 0], 43 / 237, rtol=1e-9)   # rho = 1: one common factor
+    for bad in ("gauss(1, 2)", "normal(1)", "normal(1, -2)", "uniform(2, 1)", "normal(a, 1)", "choice()",
+                "correlated(1, 2; 1; 0)", "correlated(1, 2; 1, 1)", "correlated(1, 2; 1, 1; 1.5)",
+                "correlated(1, 2, 3; 1, 1, 1; -0.9)"):
         with pytest.raises(DispersionError):
             parse(bad)
     lo, hi = wilson(45, 50)

@@ -8,6 +8,8 @@ Text form (command line ``--set PATH=DIST``, campaign files, scenario definition
 
     normal(mean, std)            uniform(low, high)          tnormal(mean, std, low, high)
     choice(v1, v2, ...)          const(value)
+    correlated(m1, m2, ...; s1, s2, ...; rho)    (a group under a tuple of targets: means, standard
+                                                  deviations, one correlation coefficient for every pair)
 """
 from __future__ import annotations
 
@@ -141,6 +143,27 @@ _LAWS = {"normal": (Normal, 2), "uniform": (Uniform, 2), "tnormal": (TruncatedNo
          "choice": (Choice, None), "const": (Const, 1)}
 
 
+def _correlated_text(text, body):
+    parts = [p.strip() for p in body.split(";")]
+    if len(parts) != 3:
+        raise DispersionError(f"dispersion '{text}': correlated takes 'means; stds; rho' (three parts "
+                              f"separated by ';'), got {len(parts)}")
+    mu, sd = ([_num(a, f"dispersion '{text}'") for a in part.split(",") if a.strip()] for part in parts[:2])
+    rho = _num(parts[2], f"dispersion '{text}' rho")
+    if len(mu) < 2 or len(sd) != len(mu):
+        raise DispersionError(f"dispersion '{text}': correlated needs as many stds as means (two or more), "
+                              f"got {len(mu)} means and {len(sd)} stds")
+    if min(sd) < 0 or not -1.0 <= rho <= 1.0:
+        raise DispersionError(f"dispersion '{text}': stds must be >= 0 and rho within [-1, 1]")
+    n = len(mu)
+    corr = np.full((n, n), rho) + (1.0 - rho) * np.eye(n)
+    if np.min(np.linalg.eigvalsh(corr)) < -1e-12:
+        raise DispersionError(f"dispersion '{text}': rho = {rho:g} gives no valid correlation matrix for "
+                              f"{n} targets (needs rho >= {-1.0 / (n - 1):.4g})")
+    cov = corr * np.outer(sd, sd)
+    return Correlated(tuple(mu), tuple(map(tuple, cov)))
+
+
 def parse(text) -> Dispersion:
     """A dispersion from its text form (``normal(2700, 30)``), or a Dispersion / number unchanged."""
     if isinstance(text, Dispersion):
@@ -150,9 +173,11 @@ def parse(text) -> Dispersion:
     if not isinstance(text, str):
         raise DispersionError(f"dispersion {text!r}: expected a law such as normal(mean, std)")
     m = re.fullmatch(r"\s*([a-z]+)\s*\((.*)\)\s*", text)
-    if not m or m.group(1) not in _LAWS:
+    if not m or (m.group(1) not in _LAWS and m.group(1) != "correlated"):
         raise DispersionError(f"dispersion '{text}': expected one of " +
-                              ", ".join(f"{k}(...)" for k in _LAWS))
+                              ", ".join(f"{k}(...)" for k in (*_LAWS, "correlated")))
+    if m.group(1) == "correlated":
+        return _correlated_text(text, m.group(2))
     law, nargs = _LAWS[m.group(1)]
     args = [a.strip() for a in m.group(2).split(",") if a.strip()]
     if nargs is not None and len(args) != nargs:

@@ -12,6 +12,7 @@ from ..core.errors import ModelDefinitionError
 from ..multibody import Body, FixedRotation, FixedTranslation, JointRRP, Revolute
 from ..multibody.frames import vec
 from .gas_spring import GasSpring
+from .strut_damper import CompressionDamper
 from .geometry import LegGeometry
 from .hinge import DeploymentLock, PushOffSpring
 from .interfaces import LEG_BOOLEAN_SIGNALS, LEG_SIGNALS, LegContract
@@ -51,6 +52,9 @@ class LegSimple(LegContract):
       force ``F_p(stroke)`` extends the strut; through the loop it opens the leg. When stowed, A, C
       and B are aligned (dead centre): ``d(stroke)/d(lambda) = 0``, neither ``F_p`` nor the weight
       of the strut can start the deployment.
+    * ``strutDamper`` (:class:`~vlvl.legs.strut_damper.CompressionDamper`) in parallel: the shock
+      absorber, viscous in compression only (``d_strut``), so the deployment stroke is free and the
+      touchdown stroke is damped.
     * ``pushOff`` (:class:`PushOffSpring`) at A: torque ``tau0 - c lambda`` while the command is
       latched and ``lambda < lambda_pushoff`` (1 deg).
     * ``lock`` (:class:`DeploymentLock`) at A: holds the stowed leg until the command arrives, then
@@ -82,6 +86,8 @@ class LegSimple(LegContract):
         Delay between the rising edge of ``deployCmd`` and the release of this leg.
     A_piston, p0, V0, n_gas, p_amb : m2, Pa, m3, 1, Pa
         Gas spring of the primary strut (:class:`GasSpring`).
+    d_strut : N.s/m
+        Compression damping of the primary strut (:class:`~vlvl.legs.strut_damper.CompressionDamper`).
     tau_pushoff, c_pushoff, lambda_pushoff : N.m, N.m/rad, rad
         Push-off spring (:class:`PushOffSpring`).
     c_lock, d_lock : N.m/rad, N.m.s/rad
@@ -105,6 +111,8 @@ class LegSimple(LegContract):
     V0 = Parameter(5.0e-4, unit="m3", min=0.0, description="Stowed gas volume")
     n_gas = Parameter(1.4, unit="1", min=1.0, description="Polytropic exponent of the gas")
     p_amb = Parameter(1.01325e5, unit="Pa", min=0.0, description="Ambient pressure")
+    d_strut = Parameter(1.0e4, unit="N.s/m", min=0.0,
+                        description="Shock-absorber damping of the primary strut in compression (assumed)")
     tau_pushoff = Parameter(200.0, unit="N.m", min=0.0, description="Push-off torque at lambda = 0")
     c_pushoff = Parameter(3000.0, unit="N.m/rad", min=0.0, description="Push-off spring stiffness")
     lambda_pushoff = Parameter(math.radians(1.0), unit="rad", min=0.0, description="End of the push-off window")
@@ -142,6 +150,7 @@ class LegSimple(LegContract):
         self.secondaryStrut = _body(m, z * e, _axis_inertia(It, Ia, e))
         self.footPoint = FixedTranslation(r=[0.0, 0.0, -g.l_foot])
         self.gasSpring = GasSpring(A=self.A_piston, p0=self.p0, V0=self.V0, n=self.n_gas, p_amb=self.p_amb)
+        self.strutDamper = CompressionDamper(d=self.d_strut)
         self.pushOff = PushOffSpring(tau0=self.tau_pushoff, c=self.c_pushoff, phi_max=self.lambda_pushoff)
         self.lock = DeploymentLock(phi_latch=g.lambda_latch, c=self.c_lock, d=self.d_lock)
         self.cmdLatch = Latch()
@@ -155,8 +164,8 @@ class LegSimple(LegContract):
         self.connect(self.jointRRP.frame_ia, self.secondaryStrut.frame_a)
         self.connect(self.jointRRP.frame_ib, self.lowerTube.frame_a, self.footPoint.frame_a)
         self.connect(self.footPoint.frame_b, self.frame_ground)
-        self.connect(self.jointRRP.bearing, self.gasSpring.flange_a)
-        self.connect(self.jointRRP.axis, self.gasSpring.flange_b)
+        self.connect(self.jointRRP.bearing, self.gasSpring.flange_a, self.strutDamper.flange_a)
+        self.connect(self.jointRRP.axis, self.gasSpring.flange_b, self.strutDamper.flange_b)
         self.connect(self.hinge.support, self.pushOff.flange_a, self.lock.flange_a)
         self.connect(self.hinge.axis, self.pushOff.flange_b, self.lock.flange_b)
         self.connect(self.deployCmd, self.cmdLatch.u)

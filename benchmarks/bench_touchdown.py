@@ -48,7 +48,7 @@ def scenario_figures(name, t_end=None, repeat=1):
     t0 = time.perf_counter()
     model = vl.compile(sc.build())
     t_compile = time.perf_counter() - t0
-    kw = dict(t_end=t_end, dt_out=sc.dt_out, inputs=sc.inputs, params=sc.params)
+    kw = dict(t_end=t_end, dt_out=sc.dt_out, inputs=sc.inputs, params=sc.params, **sc.solver_options())
     t0 = time.perf_counter()
     res = model.simulate(**kw)
     t_first = time.perf_counter() - t0

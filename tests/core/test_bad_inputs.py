@@ -122,6 +122,8 @@ def test_good_inputs_still_run(driven):
     ({"atol": float("inf")}, "atol"), ({"atol": "small"}, "atol"),
     ({"detect_dt": 0.0}, "detect_dt"), ({"detect_dt": float("nan")}, "detect_dt"),
     ({"max_events": -1}, "max_events"), ({"max_events": 1.5}, "max_events"), ({"chunk": 0}, "chunk"),
+    ({"ic_horizon": 0.0}, "ic_horizon"), ({"ic_horizon": float("nan")}, "ic_horizon"),
+    ({"ic_horizon": 2.0}, "ic_horizon"), ({"ic_horizon": "short"}, "ic_horizon"),
 ])
 def test_bad_run_arguments_name_the_argument(msd, kw, name):
     args = {"t_end": 0.1, **kw}

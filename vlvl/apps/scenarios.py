@@ -74,6 +74,8 @@ class Scenario:
         Solver tolerances of ``Model.simulate`` for this experiment (``vlvl run``, campaigns,
         benchmarks); ``None`` keeps the simulate defaults. A contact-rich model that is meant to run
         fast states its own (e.g. ``callisto-touchdown``).
+    ic_horizon : float, optional
+        IDACalcIC horizon of ``Model.simulate`` (output intervals); ``None`` keeps IDAS's default.
     """
 
     name: str
@@ -88,10 +90,12 @@ class Scenario:
     campaign: dict = field(default_factory=dict)
     rtol: float | None = None
     atol: float | None = None
+    ic_horizon: float | None = None
 
     def solver_options(self) -> dict:
-        """``rtol``/``atol`` keywords for ``Model.simulate`` (only those the scenario sets)."""
-        return {k: v for k, v in (("rtol", self.rtol), ("atol", self.atol)) if v is not None}
+        """``rtol``/``atol``/``ic_horizon`` keywords for ``Model.simulate`` (only those the scenario sets)."""
+        return {k: v for k, v in (("rtol", self.rtol), ("atol", self.atol), ("ic_horizon", self.ic_horizon))
+                if v is not None}
 
 
 class UnknownNameError(VlvlError):

@@ -51,6 +51,7 @@ class RunSpec:
     trace_dir: str | None = None
     trace_names: list | None = None
     max_wall: float | None = None
+    ic_horizon: float | None = None
 
 
 def _classify(model, key: str) -> Target:
@@ -131,7 +132,8 @@ def run_one(model, spec: RunSpec, k: int) -> dict:
     res = None
     try:
         res = model.simulate(t_end=spec.t_end, dt_out=spec.dt_out, inputs=inputs or None, params=params or None,
-                             start=start or None, rtol=spec.rtol, atol=spec.atol)
+                             start=start or None, rtol=spec.rtol, atol=spec.atol,
+                             ic_horizon=spec.ic_horizon)
     except VlvlError as exc:
         row.update(status="failed", error=str(exc).splitlines()[0][:500],
                    fail_time=float(getattr(exc, "time", None) if getattr(exc, "time", None) is not None
@@ -214,6 +216,7 @@ class Campaign:
         from ..apps.scenarios import Registry, Scenario
         from ..core import Component, Model, compile as compile_model
         scenario = None
+        ic_horizon = None
         if isinstance(model, str):
             scenario = Registry().scenario(model)
         elif isinstance(model, Scenario):
@@ -227,6 +230,7 @@ class Campaign:
             params = {**scenario.params, **(params or {})}
             rtol = scenario.rtol if rtol is None else rtol
             atol = scenario.atol if atol is None else atol
+            ic_horizon = getattr(scenario, "ic_horizon", None)
         elif isinstance(model, Model):
             self.model = model
         elif isinstance(model, Component):
@@ -271,7 +275,8 @@ class Campaign:
         self.spec = RunSpec(t_end=float(t_end), dt_out=dt_out, inputs=dict(inputs or {}), params=dict(params or {}),
                             start=dict(start or {}), rtol=float(rtol), atol=float(atol), seed=self.seed,
                             dispersions=items, metrics=mets, criteria=crit, trace_dir=trace_dir,
-                            trace_names=list(traces) if isinstance(traces, (list, tuple)) else None)
+                            trace_names=list(traces) if isinstance(traces, (list, tuple)) else None,
+                            ic_horizon=ic_horizon)
 
     # ---------------------------------------------------------------- single runs
     def sample(self, k: int) -> dict:

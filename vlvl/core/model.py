@@ -24,13 +24,16 @@ from .errors import ArgumentError, ModelDefinitionError, ParameterError, check_w
 VariableInfo = namedtuple("VariableInfo", "name kind unit description")
 
 
-#: IDACalcIC horizons of the simulator's fallbacks, in output intervals (option ``ic_horizon`` of an
-#: option set; see Model.integrator). Without it CalcIC takes its trial step from the end of the call
-#: (IDAS's default, best where it works: one interval as the default made a TVC rig's restarts fail and
-#: crawl on the fallbacks); on callisto-touchdown that failed its line search on consistent points after
-#: contact events, one interval failed after some more, 1e-3 passed.
-IC_HORIZONS = (1.0, 1e-3)
-IC_HORIZON_SHORT = IC_HORIZONS[-1]
+#: IDACalcIC horizons (``simulate(ic_horizon=...)``, option ``ic_horizon`` of an option set: the first
+#: requested time handed to IDACalcIC, in output intervals; see Model.integrator), tried in this order
+#: by the simulator's fallbacks after the run's own choice. None is IDAS's default (the end of the
+#: call): it gives the most accurate consistent derivatives (IDACalcIC's convergence test on the
+#: derivatives scales with the horizon; with 1e-3 a rod-legged TVC rig took 31,659 steps instead of
+#: 1,161 and drifted 3e-6 from its twin), so it is the default. On callisto-touchdown it failed its line
+#: search on consistent points after contact events, one interval failed after some more, 1e-3 passed:
+#: the touchdown scenarios set ``ic_horizon=1e-3`` (with the end of the call first, the deployment phase
+#: alone took longer than 10 minutes of fallbacks).
+IC_HORIZONS = (None, 1.0, 1e-3)
 
 
 @dataclass
@@ -752,7 +755,8 @@ class Model:
     def simulate(self, t_end: float = 1.0, dt_out: float | None = None, *, inputs=None, params=None,
                  start=None, t_start: float = 0.0, rtol: float = 1e-8, atol: float = 1e-10,
                  progress: bool = False, max_events: int = 100000, event_rows: bool = True,
-                 detect_dt: float | None = None, chunk: int = 256, strict_inputs: bool = False):
+                 detect_dt: float | None = None, chunk: int = 256, strict_inputs: bool = False,
+                 ic_horizon: float | None = None):
         """Simulate from ``t_start`` to ``t_end``; returns a :class:`~vlvl.core.result.Result`.
 
         Parameters
@@ -774,14 +778,25 @@ class Model:
             IDAS relative and absolute tolerances.
         detect_dt : float, optional
             Spacing of zero-crossing checks (default ``dt_out``, at most 1/100 of the span).
+        ic_horizon : float, optional
+            First requested time of IDACalcIC at every (re)start, in output intervals (default: IDAS's
+            own, the end of each integration call). Stiff contact models whose restarts fail CalcIC's
+            line search run better with a short one (the touchdown scenarios use 1e-3); the other
+            horizons of :data:`IC_HORIZONS` are tried as fallbacks either way.
         """
         from .simulator import Simulation
+        if ic_horizon is not None:
+            h = _real("ic_horizon", ic_horizon, positive=True)
+            if h > 1.0:
+                raise ArgumentError(f"simulate(): ic_horizon = {ic_horizon!r} must be in (0, 1] output intervals")
+            ic_horizon = h
         self.check_run_arguments(t_start=t_start, t_end=t_end, dt_out=dt_out, rtol=rtol, atol=atol,
                                  detect_dt=detect_dt, max_events=max_events, chunk=chunk, params=params,
                                  start=start, inputs=inputs)
         sim = Simulation(self, t_start=t_start, t_end=t_end, dt_out=dt_out, inputs=inputs, params=params,
                          start=start, rtol=rtol, atol=atol, progress=progress, max_events=max_events,
-                         event_rows=event_rows, detect_dt=detect_dt, chunk=chunk, strict_inputs=strict_inputs)
+                         event_rows=event_rows, detect_dt=detect_dt, chunk=chunk, strict_inputs=strict_inputs,
+                         ic_horizon=ic_horizon)
         return sim.run()
 
     # ------------------------------------------------------------ trim and linearization

@@ -223,7 +223,7 @@ class Simulation:
     """One run of a compiled model. Holds all numeric state; the model stays immutable."""
 
     def __init__(self, model, *, t_start, t_end, dt_out, inputs, params, start, rtol, atol, progress,
-                 max_events, event_rows, detect_dt, chunk, strict_inputs=False):
+                 max_events, event_rows, detect_dt, chunk, strict_inputs=False, ic_horizon=None):
         if not (np.isfinite(t_start) and np.isfinite(t_end)) or t_end <= t_start:
             raise VlvlError(f"simulate(): t_end ({t_end}) must be finite and greater than t_start ({t_start})")
         self.m = model
@@ -245,9 +245,10 @@ class Simulation:
         self.event_rows = event_rows
         self.chunk = max(1, min(int(chunk), _LEVELS[-1]))
         self.event_tol = 1e-10
+        from .model import IC_HORIZONS
         self.opts_key = (("abstol", self.atol), ("reltol", self.rtol), ("max_num_steps", 20000),
                          ("calc_ic", True), ("disable_internal_warnings", True),
-                         ("show_eval_warnings", False))
+                         ("show_eval_warnings", False)) + ((("ic_horizon", float(ic_horizon)),) if ic_horizon else ())
         # fallbacks, tried in order when a call fails: (1) skip IDACalcIC (every restart is already
         # consistent; CalcIC's line search can fail spuriously on states near zero), (2) keep algebraic
         # unknowns out of the error test. (2) is what restarts of models with algebraic forces and
@@ -257,12 +258,14 @@ class Simulation:
         # first local error estimate of that unknown is ~h*dz/dt instead of O(h^2); for unknowns
         # near zero (weight 1/atol) it fails for every h down to hmin (IDA_ERR_FAIL at t = 0).
         # The order that worked is kept on the model, so later runs start with it.
-        no_ic = tuple((k, False if k == "calc_ic" else v) for k, v in self.opts_key)
-        # (0) IDACalcIC with shorter horizons first (IC_HORIZONS output intervals): after contact
-        # events its line search failed on consistent points with the default horizon.
-        from .model import IC_HORIZON_SHORT, IC_HORIZONS
-        self._ic_short = IC_HORIZON_SHORT
-        self.opts_fallbacks = (*(self.opts_key + (("ic_horizon", h),) for h in IC_HORIZONS), no_ic, self.opts_key + (("suppress_algebraic", True),),
+        no_ic = tuple((k, False if k == "calc_ic" else v) for k, v in self.opts_key if k != "ic_horizon")
+        # (0) IDACalcIC with the other horizons (IC_HORIZONS, in order, without the run's own): some
+        # restarts of stiff contact models fail CalcIC's line search with a long one.
+        self._ic_short = min(h for h in IC_HORIZONS if h is not None)
+        base = tuple(kv for kv in self.opts_key if kv[0] != "ic_horizon")
+        self.opts_fallbacks = (*(base + ((("ic_horizon", h),) if h is not None else ())
+                                 for h in IC_HORIZONS if h != (ic_horizon or None)),
+                               no_ic, self.opts_key + (("suppress_algebraic", True),),
                                no_ic + (("suppress_algebraic", True),))
         order_key = ("opts_order", self.opts_key)
         if order_key not in model._integrators:
@@ -723,9 +726,9 @@ class Simulation:
             except RuntimeError as exc:
                 err = err or exc
                 self._last_solver_text = self._stderr.last_text() or getattr(self, "_last_solver_text", "")
-                if "IDACalcIC" in str(exc) and len(pts) > 16 and dict(opts).get("ic_horizon") == self._ic_short:
-                    # IDACalcIC failed with the shortest horizon too (the longer ones were tried
-                    # first, or it is the sticky choice): over a long stretch its line search can
+                if "IDACalcIC" in str(exc) and len(pts) > 16 and dict(opts).get("ic_horizon", 0) <= self._ic_short:
+                    # IDACalcIC failed with the shortest horizon too (the run's own or a fallback
+                    # tried before it): over a long stretch its line search can
                     # fail on a point that is consistent (stiff penalty and latch laws); a
                     # shorter stretch (tried by _integrate) succeeds where the fallbacks without
                     # CalcIC would crawl. Later stretches are capped at that length.

@@ -156,8 +156,7 @@ def test_rod_legs_equal_prismatic_legs_closed_by_spherical_cuts(step_run):
                                                       "beta2": lambda t: B2 if t >= 0.1 else 0.0,
                                                       "F": [0.0, 0.0, THRUST]})
     assert len(m2.reduced.equations) < len(model.reduced.equations)
-    # same motion to the solver's tolerance (default rtol 1e-6: the two DAEs take different steps)
     for n, scale in (("tvc.beta1_act", B1), ("tvc.beta2_act", B2), ("tvc.x1", 0.02), ("tvc.F1", 5e3), ("tvc.F2", 5e3)):
-        assert np.max(np.abs(res[n] - r2[n])) < 1e-5 * abs(scale), n
+        assert np.max(np.abs(res[n] - r2[n])) < 1e-6 * abs(scale), n
     for i in (1, 2):
         assert np.max(np.linalg.norm(r2[f"tvc.loopResidual{i}"], axis=1)) < 1e-8

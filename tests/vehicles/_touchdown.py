@@ -1,0 +1,18 @@
+"""Shared runs of the touchdown tests (tests/vehicles/test_touchdown*.py, test_tipover.py)."""
+import vlvl as vl
+from vlvl.apps.scenarios import Registry
+
+G0 = 9.80665
+
+
+def run_scenario(name, t_end=None):
+    """Compile a registered scenario and simulate it with its own span and solver options."""
+    sc = Registry().scenario(name)
+    model = vl.compile(sc.build())
+    res = model.simulate(t_end=sc.t_end if t_end is None else t_end, dt_out=sc.dt_out, inputs=sc.inputs,
+                         params=sc.params, **sc.solver_options())
+    return model, res
+
+
+def foot_force_sum(res):
+    return sum(res[f"vehicle.contact.bus.footForce[{k}]"] for k in range(1, 5))

@@ -109,8 +109,10 @@ def test_wrong_slot_variant_is_rejected_with_the_slot_name():
 
 def test_callisto_compiles_and_simulates_one_second():
     vehicle = Callisto()
-    assert vehicle.enableTvc and not vehicle.enableLegs     # legs are opt-in (docs/legs.md: compile cost)
-    assert type(vehicle.legsAssembly).__name__ == "NoLegs"
+    # legs and TVC are opt-in (docs/legs.md, docs/tvc.md: compile and run cost); NoTvc is the ideal gimbal
+    assert not vehicle.enableTvc and not vehicle.enableLegs
+    assert type(vehicle.legsAssembly).__name__ == "NoLegs" and type(vehicle.tvc).__name__ == "NoTvc"
+    assert type(Callisto(enable_tvc=True).tvc).__name__ == "TvcSystemV1"
     assert type(Callisto(enable_legs=True).legsAssembly).__name__ == "LegsAssembly"
     assert Callisto(enable_legs=False).enableLegs is False
     assert Callisto(enable_tvc=False).enableTvc is False

@@ -58,15 +58,20 @@ def test_the_feet_carry_the_weight_by_the_limited_penalty_law(nominal):
     assert np.all(F > 0.1 * W / 4)                                   # all four feet loaded
     cf, df = p["vehicle.contact.c_foot"], p["vehicle.contact.d_foot"]
     after = res.t > res.t[np.argmax(res["sequencer.touchdown"] > 0.5)]
+    # rows at an event instant (a repeated time: left and right limits) may hold either side of the
+    # contact switch or of the damping clip: the law is checked on the rows between events
+    rep = np.zeros(len(res.t), dtype=bool)
+    rep[1:] |= np.diff(res.t) == 0.0
+    rep[:-1] |= np.diff(res.t) == 0.0
+    rows = after & ~rep
     for k in range(1, 5):
-        delta = res[f"{c}.footPenetration[{k}]"][after]
-        fn = res[f"{c}.footForce[{k}]"][after]
-        inside = res[f"vehicle.contact.foot[{k}].contact"][after] > 0.5     # the recorded mode
-        assert inside.sum() > 100 and np.all(delta[inside] >= 0.0)
+        delta = res[f"{c}.footPenetration[{k}]"][rows]
+        fn = res[f"{c}.footForce[{k}]"][rows]
+        inside = res[f"vehicle.contact.foot[{k}].contact"][rows] > 0.5     # the recorded mode
+        assert inside.sum() > 100 and np.all(delta[inside] > 0.0) and np.all(delta[~inside] < 0.0)
         spring = cf * delta[inside]
-        damp = np.clip(-df * res[f"vehicle.contact.foot[{k}].v_rel[3]"][after][inside], -spring, spring)
-        # (the damping clip's relations switch at events: rows at an event instant may hold either side)
-        np.testing.assert_allclose(fn[inside], spring + damp, rtol=1e-9, atol=2e-5 * W)
+        damp = np.clip(-df * res[f"vehicle.contact.foot[{k}].v_rel[3]"][rows][inside], -spring, spring)
+        np.testing.assert_allclose(fn[inside], spring + damp, rtol=1e-9, atol=1e-6 * W)
         assert np.all(fn[~inside] == 0.0)
     # the static penetration of the mean load: W / (4 c), about 3.5 mm at this load
     delta_mean = np.mean([res[f"{c}.footPenetration[{k}]"][win].mean() for k in range(1, 5)])

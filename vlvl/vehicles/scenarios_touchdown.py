@@ -20,7 +20,7 @@ thrust. ``tippedOver`` (latched) records the instant the tilt of ``z_S`` from th
 =====================  ====================================================================
 ``callisto-touchdown``  nominal: tilt 2 deg about x_S and 1.5 deg about y_S, lateral velocity
                         0.3 m/s, descent 1.5 m/s: the vehicle touches on one or two legs,
-                        wobbles on two legs and comes to rest upright
+                        wobbles on two legs and stays upright, the rocking decaying
 ``callisto-tipover``    dispersed: tilt 6 deg, lateral velocity 3 m/s across the legs, and the
                         thrust along the tilted axis (``thrust_along_body``): it accelerates
                         sideways during the descent (about 5.4 m/s at touchdown), the foot
@@ -231,7 +231,7 @@ def _touchdown() -> Scenario:
     return Scenario(
         name="callisto-touchdown",
         description="Callisto touchdown on four legs (paper Figs 35-36): tilt 2.5 deg, lateral 0.3 m/s, descent "
-                    "1.5 m/s; wobbles on two legs and comes to rest",
+                    "1.5 m/s; wobbles on two legs, the rocking decaying",
         build=CallistoTouchdown,
         t_end=8.0,
         dt_out=0.01,

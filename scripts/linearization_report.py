@@ -127,8 +127,12 @@ print(lin.poles(), lin.zeros("Thrust[1]", "bus.kinematics.euler[2]"))
 ```
 
 `Thrust[1]` is the lateral thrust component in the engine frame (N): with `NoTvc` it is the ideal gimbal (a gimbal
-angle β gives `Thrust[1] ≈ T β`, here T = {point.inputs['Thrust[3]']:.6g} N); with a TVC system in the slot,
-`beta1`/`beta2` are the commands that go through the actuators.
+angle β gives `Thrust[1] ≈ T β`, here T = {point.inputs['Thrust[3]']:.6g} N). With a TVC system in the slot
+(`Callisto(enable_tvc=True)`), `beta1`/`beta2` would be the commands through the actuators, but that
+linearization is not available yet: `linearize` stops with a `LinearizationError` ("the algebraic part is
+singular", naming the gimbal joints' axial forces and a dummy second derivative of the drive's torque lag)
+because the reduced DAE of the TVC engine mount is of higher index in those unknowns (IDAS integrates it;
+eliminating them needs a descriptor-system reduction that vlvl does not do yet).
 
 Measured on this machine: compile {t_compile:.1f} s, trim {t_trim:.1f} s, linearization {t_lin:.2f} s.
 Trimmed thrust {point.inputs['Thrust[3]']:.6g} N = m g with m = {m0:.6g} kg, g = {g:.6g} m/s² (relative error

@@ -249,7 +249,7 @@ def _tipover() -> Scenario:
         name="callisto-tipover",
         description="Callisto dispersed touchdown (tilt 6 deg, lateral 3 m/s, thrust along the tilted axis: "
                     "about 5.4 m/s sideways at touchdown): pivots over one foot and tips over (event "
-                    "sequencer.tippedOver at 45 deg); the run ends at 60 deg, before the body reaches the ground",
+                    "sequencer.tippedOver at 45 deg); the run ends at 4.7 s (about 60 deg), before the body reaches the ground",
         build=lambda: CallistoTouchdown(v0=(3.0, 0.0, -1.5), angles0=(0.0, 6.0 * DEG, 0.0), thrust_along_body=True),
         t_end=4.7,
         dt_out=0.01,

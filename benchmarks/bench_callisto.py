@@ -38,6 +38,7 @@ if ROOT not in sys.path:
 import numpy as np  # noqa: E402
 
 import vlvl as vl  # noqa: E402
+from _format import fmt_time  # noqa: E402
 from vlvl.apps.scenarios import get_scenario  # noqa: E402
 from vlvl.core import codegen as cg  # noqa: E402
 
@@ -45,18 +46,6 @@ SCENARIO = "callisto-slosh"
 SOLVER_KEYS = ("steps", "residual_evaluations", "jacobian_evaluations", "integrator_calls", "events",
                "state_events", "time_events", "event_iterations", "state_reselections", "robust_calls",
                "option_fallbacks", "time_in_idas", "wall_time")
-
-
-def _fmt_time(x):
-    if x is None:
-        return "-"
-    if x >= 100:
-        return f"{x:.0f} s"
-    if x >= 1:
-        return f"{x:.2f} s"
-    if x >= 1e-3:
-        return f"{x * 1e3:.1f} ms"
-    return f"{x * 1e6:.0f} us"
 
 
 def run_one(codegen, t_end, dt_out, repeat, write_mcap):
@@ -131,24 +120,24 @@ def report(runs, cmp):
     def row(label, f):
         lines.append(f"{label:28s}" + "".join(f"{f(runs[c]):>{w}s}" for c in cols))
 
-    row("build component", lambda o: _fmt_time(o["build"]))
+    row("build component", lambda o: fmt_time(o["build"]))
     stages = [k for k in runs[cols[0]]["timings"] if k != "total"]
     for k in stages:
-        row(f"  compile: {k}", lambda o, k=k: _fmt_time(o["timings"].get(k)))
-    row("compile total (_timings)", lambda o: _fmt_time(o["timings"].get("total")))
-    row("compile wall", lambda o: _fmt_time(o["compile_wall"]))
-    row("first simulate", lambda o: _fmt_time(o["first_sim"]))
-    row("  C compile (cc)", lambda o: _fmt_time(o["cc_seconds"]) if o["codegen"] else "-")
+        row(f"  compile: {k}", lambda o, k=k: fmt_time(o["timings"].get(k)))
+    row("compile total (_timings)", lambda o: fmt_time(o["timings"].get("total")))
+    row("compile wall", lambda o: fmt_time(o["compile_wall"]))
+    row("first simulate", lambda o: fmt_time(o["first_sim"]))
+    row("  C compile (cc)", lambda o: fmt_time(o["cc_seconds"]) if o["codegen"] else "-")
     row("  cc compiles / cache hits", lambda o: f"{o['cc_compiles']}/{o['cc_cache_hits']}" if o["codegen"] else "-")
-    row("steady simulate (min)", lambda o: _fmt_time(o["steady_sim"]))
+    row("steady simulate (min)", lambda o: fmt_time(o["steady_sim"]))
     row("real-time factor", lambda o: f"{o['rtf']:.2f}")
     row("wall / inside IDAS", lambda o: f"{o['wall_over_idas']:.2f}" if o.get("wall_over_idas") else "-")
     for k in SOLVER_KEYS:
-        row(f"  {k}", lambda o, k=k: (_fmt_time(o["solver"][k]) if k in ("wall_time", "time_in_idas")
+        row(f"  {k}", lambda o, k=k: (fmt_time(o["solver"][k]) if k in ("wall_time", "time_in_idas")
                                       else str(o["solver"][k])))
     row("rows", lambda o: str(o["rows"]))
     if "mcap_write" in runs[cols[0]]:
-        row("MCAP write", lambda o: _fmt_time(o.get("mcap_write")))
+        row("MCAP write", lambda o: fmt_time(o.get("mcap_write")))
         row("MCAP size", lambda o: f"{o.get('mcap_bytes', 0) / 1e6:.2f} MB")
     for c in cols:
         for msg in runs[c]["codegen_warnings"]:

@@ -42,6 +42,7 @@ import casadi as ca  # noqa: E402
 import numpy as np  # noqa: E402
 
 import vlvl as vl  # noqa: E402
+from _format import fmt_time  # noqa: E402
 from vlvl.core import codegen as cg  # noqa: E402
 from examples import bouncing_mass, chain  # noqa: E402
 
@@ -145,9 +146,9 @@ def profile_simulate(build, t_end, dt_out, codegen, top=12):
         if os.sep + "vlvl" + os.sep in path and fn not in ("simulate", "run"):
             rows.append((cum, ncalls, f"{os.path.relpath(path, ROOT)}:{line}({fn})"))
     rows.sort(reverse=True)
-    lines = [f"  cProfile of one steady simulate ({'codegen' if codegen else 'plain'}), total {_fmt_time(total)}:"]
+    lines = [f"  cProfile of one steady simulate ({'codegen' if codegen else 'plain'}), total {fmt_time(total)}:"]
     for cum, ncalls, name in rows[:top]:
-        lines.append(f"    {100 * cum / total:5.1f}%  {_fmt_time(cum):>9}  {ncalls:6d} calls  {name}")
+        lines.append(f"    {100 * cum / total:5.1f}%  {fmt_time(cum):>9}  {ncalls:6d} calls  {name}")
     return "\n".join(lines)
 
 
@@ -175,23 +176,11 @@ def compare(res_a, res_b):
 
 
 # --------------------------------------------------------------------------- printing
-def _fmt_time(x):
-    if x is None:
-        return "-"
-    if x >= 100:
-        return f"{x:.0f} s"
-    if x >= 1:
-        return f"{x:.2f} s"
-    if x >= 1e-3:
-        return f"{x * 1e3:.1f} ms"
-    return f"{x * 1e6:.0f} us"
-
-
 def _fmt(x, kind):
     if x is None:
         return "-"
     if kind == "t":
-        return _fmt_time(x)
+        return fmt_time(x)
     if kind == "x":
         return f"{x:.2f}x" if np.isfinite(x) else "-"
     if kind == "f":
@@ -299,7 +288,7 @@ def events_table(repeat):
         r.pop("result")
         out[key] = r
         print(f"  {label:44s} {r['events']:>7d} {r['time_events']:>8d} {r['state_events']:>9d} "
-              f"{_fmt_time(r['wall']):>9s} {r['events_per_s']:>9.0f} {_fmt_time(r['time_in_idas']):>9s}")
+              f"{fmt_time(r['wall']):>9s} {r['events_per_s']:>9.0f} {fmt_time(r['time_in_idas']):>9s}")
     print("  goal: >= 5,000 time events per wall second on a small switching circuit")
     return out
 
@@ -375,7 +364,7 @@ def main(argv=None):
                       f"max scaled diff = {diff['max_rel']:.2e}  [{verdict}]"
                       + ("" if diff["rows"][0] == diff["rows"][1] else
                          f"; row counts differ {diff['rows']}"))
-                print(f"  C compiler: {c['cc_compiles']} build(s), {_fmt_time(c['cc_seconds'])}; "
+                print(f"  C compiler: {c['cc_compiles']} build(s), {fmt_time(c['cc_seconds'])}; "
                       f"2nd model: {c['second_cache_hits']} cache hit(s)")
             if args.profile:
                 print(profile_simulate(build, t_end, dt_out, False))

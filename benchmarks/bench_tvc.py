@@ -39,6 +39,7 @@ if ROOT not in sys.path:
     sys.path.insert(0, ROOT)
 
 import vlvl as vl  # noqa: E402
+from _format import fmt_time  # noqa: E402
 import vlvl.tvc as tvc  # noqa: E402
 from vlvl.apps.scenarios import get_scenario  # noqa: E402
 from vlvl.tvc.assemblies import EmaTestBench  # noqa: E402
@@ -51,18 +52,6 @@ GOAL_CALLISTO_RATIO = 1.5
 GOAL_PWM_RTF = 0.1
 STAT_KEYS = ("steps", "residual_evaluations", "jacobian_evaluations", "events", "integrator_calls",
              "option_fallbacks", "time_in_idas")
-
-
-def _fmt(x):
-    if x is None:
-        return "-"
-    if x >= 100:
-        return f"{x:.0f} s"
-    if x >= 1:
-        return f"{x:.2f} s"
-    if x >= 1e-3:
-        return f"{x * 1e3:.1f} ms"
-    return f"{x * 1e6:.0f} us"
 
 
 def _timed_runs(model, repeat, **kw):
@@ -110,14 +99,14 @@ def combinations_table(rows):
         if "error" in r:
             lines.append(f"{head}  FAILED {r['error']}")
             continue
-        lines.append(f"{head} {r['states']:6d} {_fmt(r['compile_s']):>9s} {_fmt(r['first_s']):>9s} "
-                     f"{_fmt(r['steady_s']):>9s} {r['rtf']:9.3g} {r['steps']:7d} {r['jacobian_evaluations']:6d} "
+        lines.append(f"{head} {r['states']:6d} {fmt_time(r['compile_s']):>9s} {fmt_time(r['first_s']):>9s} "
+                     f"{fmt_time(r['steady_s']):>9s} {r['rtf']:9.3g} {r['steps']:7d} {r['jacobian_evaluations']:6d} "
                      f"{r['events']:7d} {r['events_per_sim_s']:9.3g} {r['x_final'] / 0.010:10.4f}")
     ok = [r for r in rows if "error" not in r]
     base = next((r for r in ok if (r["mpt"], r["motor"], r["pde"]) == ("MptFunctional", "MotorL1", "PdeL1")), None)
     if base:
-        lines.append(f"ratios against MptFunctional/MotorL1/PdeL1 (compile {_fmt(base['compile_s'])}, "
-                     f"wall per simulated second {_fmt(base['steady_s'] / base['t_end'])}):")
+        lines.append(f"ratios against MptFunctional/MotorL1/PdeL1 (compile {fmt_time(base['compile_s'])}, "
+                     f"wall per simulated second {fmt_time(base['steady_s'] / base['t_end'])}):")
         for r in ok:
             lines.append(f"  {r['mpt']:14s} {r['motor']:8s} {r['pde']:6s} compile x{r['compile_s'] / base['compile_s']:6.2f}"
                          f"   wall per simulated s x{(r['steady_s'] / r['t_end']) / (base['steady_s'] / base['t_end']):10.1f}")
@@ -148,8 +137,8 @@ def callisto_table(rows):
              f"{'res':>7s} {'jac':>6s} {'fallb.':>6s} {'ratio':>14s}"]
     for r in rows:
         ratio = f"{r['steady_s'] / base['steady_s']:.2f}x ({r['first_s'] / base['first_s']:.1f}x)"
-        lines.append(f"{r['label']:34s} {r['states']:6d} {_fmt(r['compile_s']):>9s} {_fmt(r['first_s']):>9s} "
-                     f"{_fmt(r['steady_s']):>9s} {r['rtf']:8.3g} {r['steps']:7d} {r['residual_evaluations']:7d} "
+        lines.append(f"{r['label']:34s} {r['states']:6d} {fmt_time(r['compile_s']):>9s} {fmt_time(r['first_s']):>9s} "
+                     f"{fmt_time(r['steady_s']):>9s} {r['rtf']:8.3g} {r['steps']:7d} {r['residual_evaluations']:7d} "
                      f"{r['jacobian_evaluations']:6d} {r['option_fallbacks']:6d} {ratio:>14s}")
     v1 = next((r for r in rows if "V1" in r["label"]), None)
     if v1:
@@ -255,13 +244,13 @@ def main(argv=None):
                   f"{'wall failed':>11s} {'steps':>8s} {'wall/sim s':>10s}")
             for p in rows:
                 out["phases"].append(p)
-                print(f"{p['phase']:26s} {p['t0']:5.1f}-{p['t1']:<5.1f} {p['calls']:9d} {_fmt(p['ok_s']):>9s} "
-                      f"{p['failed']:7d} {_fmt(p['failed_s']):>11s} {p['steps']:8d} "
-                      f"{_fmt((p['ok_s'] + p['failed_s']) / (p['t1'] - p['t0'])):>10s}")
+                print(f"{p['phase']:26s} {p['t0']:5.1f}-{p['t1']:<5.1f} {p['calls']:9d} {fmt_time(p['ok_s']):>9s} "
+                      f"{p['failed']:7d} {fmt_time(p['failed_s']):>11s} {p['steps']:8d} "
+                      f"{fmt_time((p['ok_s'] + p['failed_s']) / (p['t1'] - p['t0'])):>10s}")
             if failure:
-                print(f"FAILED after {_fmt(total)}: {failure}")
+                print(f"FAILED after {fmt_time(total)}: {failure}")
             else:
-                print(f"total wall {_fmt(total)} for 50 s (RTF {50.0 / total:.3g}); steps {st.get('steps')}, "
+                print(f"total wall {fmt_time(total)} for 50 s (RTF {50.0 / total:.3g}); steps {st.get('steps')}, "
                       f"events {st.get('events')}, option fallbacks {st.get('option_fallbacks')}")
             out["phases_total_s"], out["phases_failure"] = total, failure
     if args.json:

@@ -11,13 +11,13 @@ from __future__ import annotations
 import json
 import sys
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
 from ..core.errors import VlvlError
-from .dispersions import Correlated, Dispersion, DispersionError, parse
+from .dispersions import Correlated, DispersionError, parse
 from .metrics import check_criteria, check_metric, evaluate, passes
 
 KINDS = ("param", "start", "input", "scale")
@@ -230,7 +230,7 @@ class Campaign:
             params = {**scenario.params, **(params or {})}
             rtol = scenario.rtol if rtol is None else rtol
             atol = scenario.atol if atol is None else atol
-            ic_horizon = getattr(scenario, "ic_horizon", None)
+            ic_horizon = scenario.ic_horizon
         elif isinstance(model, Model):
             self.model = model
         elif isinstance(model, Component):

@@ -2,7 +2,8 @@
 ``vlvl.apps.scenarios`` (``SCENARIOS`` name -> ``Scenario`` factory).
 
 Vehicle: :class:`~vlvl.vehicles.Callisto` with its legs (``enable_legs=True``: four ``LegSimple`` at
-0, 90, 180, 270 deg), the default tanks (LOX and LH2, one slosh mode each, 20 % of the lift-off load), ``NoTvc`` (ideal gimbal) and :class:`~vlvl.contact.ContactPoints`: one contact point per foot (the
+0, 90, 180, 270 deg), the default tanks (LOX and LH2, one slosh mode each, ``LOAD`` = 20 % of the lift-off
+load), ``NoTvc`` (ideal gimbal) and :class:`~vlvl.contact.ContactPoints`: one contact point per foot (the
 legs' ``frame_ground``) and body points (a ring of 8 on the aft skirt, and 4 lines between the legs
 at 4, 8 and 12.5 m), on a :class:`~vlvl.contact.Ground` through the world origin, flat by default; its
 slopes about x and y are the tunable ``vehicle.ground.roll_amplitude`` and ``pitch_amplitude`` (rad: the
@@ -52,6 +53,8 @@ SOLVER_TOL = (1e-6, 1e-6)
 #: IDACalcIC horizon of the touchdown runs (output intervals; ``Model.simulate(ic_horizon=...)``): with
 #: IDAS's default CalcIC's line search fails on consistent points after contact events.
 IC_HORIZON = 1e-3
+#: Propellant on board at the start of the touchdown scenarios, fraction of the lift-off load (assumed).
+LOAD = 0.2
 
 
 def callisto_contact(**kw):
@@ -111,7 +114,7 @@ class TouchdownSequencer(Component):
         for k in range(1, int(self.nFeet)):
             anyc = ca.logic_or(anyc, self.footContact[k])
         self.eq(self.touchdown, ca.logic_or(self.pre(self.touchdown), anyc))
-        psi, theta, phi = self.euler[0], self.euler[1], self.euler[2]
+        theta, phi = self.euler[1], self.euler[2]
         # third column of R = R_x(phi) R_y(theta) R_z(psi) (world to F_S): the world vertical in F_S
         up = ca.vertcat(-ca.sin(theta), ca.sin(phi) * ca.cos(theta), ca.cos(phi) * ca.cos(theta))
         cos_tilt = up[2]
@@ -146,7 +149,7 @@ class CallistoTouchdown(Component):
     v0 = Parameter((0.3, 0.0, -1.5), structural=True, description="Initial velocity (world)")
     angles0 = Parameter((0.0, 1.5 * DEG, 2.0 * DEG), structural=True, description="Initial Euler angles 3-2-1")
     w0 = Parameter((0.0, 0.0, 0.0), structural=True, description="Initial angular velocity (world)")
-    load = Parameter(0.2, structural=True, description="Propellant on board, fraction of the lift-off load")
+    load = Parameter(LOAD, structural=True, description="Propellant on board, fraction of the lift-off load")
     thrust_along_body = Parameter(False, structural=True, description="Sequencer thrust along z_S")
 
     def __init__(self, contact=None, **kw):
@@ -196,7 +199,7 @@ def _plots():
 #: ground slope about x and y (the deck's roll and pitch amplitudes at zero frequency) and each leg's
 #: deployment delay.
 _Q1, _Q2 = math.sin(1.0 * DEG), math.sin(0.75 * DEG)     # nominal roll 2 deg, pitch 1.5 deg (half angles)
-_LOAD = propellant_load(0.2)
+_LOAD = propellant_load(LOAD)
 _TOUCHDOWN_CAMPAIGN = {
     "dispersions": {
         "vehicle.body.v_0[3]": "tnormal(-1.5, 0.25, -2.5, -0.5)",
@@ -207,8 +210,7 @@ _TOUCHDOWN_CAMPAIGN = {
         "vehicle.body.w_a[1]": "normal(0, 0.01)",
         "vehicle.body.w_a[2]": "normal(0, 0.01)",
         ("vehicle.tanksAssembly.tank[1].tables.m_liq", "vehicle.tanksAssembly.tank[2].tables.m_liq"):
-            (f"correlated({_LOAD['LOX']:g}, {_LOAD['LH2']:g}; "
-                                                                                     f"{0.1 * _LOAD['LOX']:g}, {0.1 * _LOAD['LH2']:g}; 1)"),
+            (f"correlated({_LOAD['LOX']:g}, {_LOAD['LH2']:g}; {0.1 * _LOAD['LOX']:g}, {0.1 * _LOAD['LH2']:g}; 1)"),
         "vehicle.ground.roll_amplitude": f"normal(0, {1.0 * DEG:.6g})",
         "vehicle.ground.pitch_amplitude": f"normal(0, {1.0 * DEG:.6g})",
         **{f"vehicle.legsAssembly.leg[{k}].delay": "uniform(0, 0.2)" for k in range(1, 5)},
@@ -249,7 +251,8 @@ def _tipover() -> Scenario:
         name="callisto-tipover",
         description="Callisto dispersed touchdown (tilt 6 deg, lateral 3 m/s, thrust along the tilted axis: "
                     "about 5.4 m/s sideways at touchdown): pivots over one foot and tips over (event "
-                    "sequencer.tippedOver at 45 deg); the run ends at 4.7 s (about 60 deg), before the body reaches the ground",
+                    "sequencer.tippedOver at 45 deg); the run ends at 4.7 s (about 60 deg), before the body "
+                    "reaches the ground",
         build=lambda: CallistoTouchdown(v0=(3.0, 0.0, -1.5), angles0=(0.0, 6.0 * DEG, 0.0), thrust_along_body=True),
         t_end=4.7,
         dt_out=0.01,

@@ -46,22 +46,61 @@ def test_inputs_take_declared_defaults_and_are_listed():
         model.simulate(t_end=1.0, inputs={"on": True}, strict_inputs=True)
 
 
-def test_dense_linear_table_costs_no_events_and_integrates_exactly():
+def test_dense_linear_table_is_read_inside_the_dae_without_events_or_restarts():
+    """A 3,001-row table is a linear interpolant inside the DAE: IDAS steps over its kinks under its
+    own error control (a handful of calls, no restarts, nothing in res.events), and the result
+    converges to the integral of the piecewise-linear table as the tolerance tightens; a short
+    table still ends a chunk at each breakpoint and is integrated exactly."""
     model = vl.compile(Integrator())
     tt = np.linspace(0.0, 3.0, 3001)
     vv = np.sin(7.0 * tt) + 0.3 * np.cos(31.0 * tt)
+    exact = float(np.sum(0.5 * (vv[1:] + vv[:-1]) * np.diff(tt)))   # integral of the piecewise linear table
     res = model.simulate(t_end=3.0, dt_out=0.01, inputs={"u": (tt, vv)})
     assert res.events == []                                      # kinks of a linear table are no events
-    assert res.stats["input_breakpoints"] == 2999
-    assert res.stats["event_iterations"] == 0
-    exact = float(np.sum(0.5 * (vv[1:] + vv[:-1]) * np.diff(tt)))   # integral of the piecewise linear table
-    assert res.final("x") == pytest.approx(exact, abs=1e-9)
-    k = np.searchsorted(res.t, 1.2345)
-    assert res["y"][k] == pytest.approx(2 * np.interp(res.t[k], tt, vv) + res["x"][k], abs=1e-12)
+    assert res.stats["input_breakpoints"] == 0 and res.stats["event_iterations"] == 0
+    assert res.stats["integrator_calls"] < 30                    # not one call per breakpoint (3,000)
+    # the global error of IDAS at its default tolerance (rtol 1e-6; x ~ 0.21): a callable input of
+    # the same signal is off by 7.7e-6 from its analytic integral
+    assert res.final("x") == pytest.approx(exact, abs=5e-5)
+    tight = model.simulate(t_end=3.0, dt_out=0.01, inputs={"u": (tt, vv)}, rtol=1e-10, atol=1e-10)
+    assert tight.final("x") == pytest.approx(exact, abs=1e-7)
+    # every recorded row sees the table's exact value (outputs from the rows)
+    for tk in (0.0, 1.2345, 2.0005, 3.0):
+        k = int(np.argmin(np.abs(res.t - tk)))
+        assert res["y"][k] == pytest.approx(2 * np.interp(res.t[k], tt, vv) + res["x"][k], abs=1e-12)
+    # a short table: each breakpoint ends a chunk (IDAS restarts there), no event
+    ts = np.linspace(0.0, 3.0, 12)
+    short = model.simulate(t_end=3.0, dt_out=0.01, inputs={"u": (ts, np.cos(ts))})
+    assert short.events == [] and short.stats["input_breakpoints"] == 10
+    assert short.final("x") == pytest.approx(float(np.sum(0.5 * (np.cos(ts[1:]) + np.cos(ts[:-1])) * np.diff(ts))),
+                                             abs=1e-6)
     # a step (repeated time) is a jump: that one stays an event
     step = model.simulate(t_end=1.0, dt_out=0.1, inputs={"u": ([0.0, 0.5, 0.5, 1.0], [0.0, 0.0, 1.0, 1.0])})
     assert [round(t, 12) for t, _ in step.events] == [0.5]
     assert step.final("x") == pytest.approx(0.5, abs=1e-9)
+
+
+class Bouncer(vl.Component):
+    """x' = u with a state event where x reaches 0.5 (the relation reads the state and the input)."""
+
+    u = vl.RealInput()
+    x = vl.Variable(0.0, fixed=True)
+    n = vl.Variable(0, discrete=True)
+
+    def equations(self):
+        self.eq(self.der(self.x), self.u)
+        self.when(self.x + 0.0 * self.u >= 0.5, self.assign(self.n, self.pre(self.n) + 1))
+
+
+def test_state_event_is_located_on_a_dense_table_input():
+    model = vl.compile(Bouncer())
+    tt = np.linspace(0.0, 2.0, 2001)
+    vv = 0.5 + 0.5 * tt                                          # x = t/2 + t^2/4 reaches 0.5 at sqrt(3) - 1
+    res = model.simulate(t_end=2.0, dt_out=0.01, inputs={"u": (tt, vv)}, rtol=1e-10, atol=1e-10)
+    assert res.stats["input_breakpoints"] == 0
+    times = [t for t, d in res.events if "n" in d]
+    assert len(times) >= 1 and times[0] == pytest.approx(np.sqrt(3.0) - 1.0, abs=1e-8)
+    assert res.final("n") == 1
 
 
 class Sampler(vl.Component):

@@ -20,6 +20,9 @@ from .errors import VlvlError
 DEGREE = 5
 _NODES = np.cos(np.pi * (np.arange(DEGREE + 1) + 0.5) / (DEGREE + 1))    # Chebyshev nodes on [-1, 1]
 _CHECK = np.cos(np.pi * np.arange(DEGREE + 2) / (DEGREE + 1))            # extrema, for the error check
+#: A Real table with more interior breakpoints than this is evaluated inside the DAE (each
+#: breakpoint of a chunked table ends an IDAS call: a 3,001-row table cost 3x a callable input).
+DENSE_TABLE = 16
 
 
 class InputError(VlvlError):
@@ -66,9 +69,25 @@ class _Table(_Signal):
         if not (np.all(np.isfinite(tt)) and np.all(np.isfinite(vv))):
             raise InputError(f"input '{name}': table contains NaN or inf")
         self.tt, self.vv = tt, vv
+        self.in_dae = False         # evaluated inside the DAE (InputSet.use_dae_tables)
 
     def breakpoints(self, t0, t1):
+        if self.in_dae:
+            return []
         return [float(x) for x in self.tt if t0 < x < t1]
+
+    def local(self, t):
+        """Value and slope (right side at a breakpoint; zero slope outside the table) at times t."""
+        t = np.atleast_1d(np.asarray(t, dtype=float))
+        tt, vv = self.tt, self.vv
+        val = np.interp(t, tt, vv)
+        k = np.clip(np.searchsorted(tt, t, side="right") - 1, 0, len(tt) - 2) if len(tt) > 1 else None
+        if k is None:
+            return val, np.zeros_like(t)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            slope = (vv[k + 1] - vv[k]) / (tt[k + 1] - tt[k])
+        slope = np.where((t < tt[0]) | (t >= tt[-1]) | ~np.isfinite(slope), 0.0, slope)
+        return val, slope
 
     def steps(self, t0, t1):
         """Times listed twice (a jump of the value)."""
@@ -101,11 +120,24 @@ class _Table(_Signal):
         tm = 0.5 * (ta + tb)
         if self.vtype != "real":
             return self.value(tm), 0.0
+        if self.in_dae:             # the local linear piece at ta; the DAE and patch() use the exact one
+            return _local_coeffs(*self.local(ta), np.array([ta]), ta, tb)[:, 0], 0.0
         # linear between breakpoints; chunks never straddle a breakpoint
         va, vb = self.value(ta, "right"), self.value(tb, "left")
         c = np.zeros(DEGREE + 1)
         c[0], c[1] = 0.5 * (va + vb), 0.5 * (vb - va)
         return c, 0.0
+
+
+def _local_coeffs(val, slope, t, ta, tb):
+    """Coefficients (DEGREE + 1, n) of the polynomial in s on [ta, tb] that has the given value and
+    slope at each time t (the tangent line: exact for a linear table piece)."""
+    half = 0.5 * (tb - ta)
+    s = (2.0 * t - ta - tb) / (tb - ta)
+    c = np.zeros((DEGREE + 1, len(t)))
+    c[1] = slope * half
+    c[0] = val - c[1] * s
+    return c
 
 
 class _Callable(_Signal):
@@ -252,6 +284,51 @@ class InputSet:
             else:
                 out.update(s.steps(t0, t1))
         return sorted(out)
+
+    def use_dae_tables(self, blocked_columns=()):
+        """Evaluate every dense Real table inside the DAE: more than ``DENSE_TABLE`` interior
+        breakpoints, no steps (repeated times stay chunk boundaries with an event iteration), and
+        none of its coefficient columns in ``blocked_columns`` (inputs read by relations on time
+        alone, whose instants are found from the chunk's polynomial). Returns the key of the
+        integrator these tables need: ``((ia, n_rows), ...)``."""
+        blocked = set(int(k) for k in blocked_columns)
+        self.dae_tables = []
+        for sig, (_, vtype, ia, ib) in zip(self.signals, self.layout.inputs):
+            if not isinstance(sig, _Table) or vtype != "real" or sig.tt.size < 2:
+                continue
+            if len(sig.steps(self.t0, self.t1)) or np.any(np.diff(sig.tt) <= 0):
+                continue
+            if sum(1 for x in sig.tt if self.t0 < x < self.t1) <= DENSE_TABLE:
+                continue
+            if blocked & set(range(ia, ia + DEGREE + 1)):
+                continue
+            sig.in_dae = True
+            self.dae_tables.append((ia, sig))
+        return self.table_key
+
+    @property
+    def table_key(self) -> tuple:
+        return tuple((ia, int(sig.tt.size)) for ia, sig in getattr(self, "dae_tables", ()))
+
+    def table_data(self) -> np.ndarray:
+        """Breakpoint times and values of the tables inside the DAE, in ``table_key`` order."""
+        parts = [np.concatenate([sig.tt, sig.vv]) for _, sig in getattr(self, "dae_tables", ())]
+        return np.concatenate(parts) if parts else np.zeros(0)
+
+    def patch(self, u, t):
+        """``u`` (a chunk vector) with the coefficients of the tables inside the DAE set to their
+        exact local piece at time ``t``: what the DAE itself evaluates there. ``t`` scalar gives a
+        vector, an array of times a matrix with one column per time."""
+        tables = getattr(self, "dae_tables", ())
+        scalar = np.ndim(t) == 0
+        if not tables:
+            return u if scalar else np.repeat(np.asarray(u)[:, None], np.size(t), axis=1)
+        ts = np.atleast_1d(np.asarray(t, dtype=float))
+        U = np.repeat(np.asarray(u, dtype=float)[:, None], ts.size, axis=1)
+        ta, tb = float(u[0]), float(u[1])
+        for ia, sig in tables:
+            U[ia:ia + DEGREE + 1, :] = _local_coeffs(*sig.local(ts), ts, ta, tb)
+        return U[:, 0] if scalar else U
 
     @property
     def time_varying(self) -> bool:

@@ -385,12 +385,16 @@ class Model:
         algs = red.algebraics(dummies)
         return states, algs
 
-    def integrator(self, dummies, n_out: int, opts_key: tuple):
-        """IDAS integrator over ``n_out`` unit intervals of scaled time (cached)."""
-        key = (dummies, n_out, opts_key)
+    def integrator(self, dummies, n_out: int, opts_key: tuple, tables: tuple = ()):
+        """IDAS integrator over ``n_out`` unit intervals of scaled time (cached).
+
+        ``tables`` (``((ia, n_rows), ...)``, see :meth:`InputSet.use_dae_tables`): Real inputs
+        given by dense tables, evaluated inside the DAE; their times and values follow the
+        parameter vector of the call."""
+        key = (dummies, n_out, opts_key) + ((tables,) if tables else ())
         if key in self._integrators:
             return self._integrators[key]
-        dae = self._dae_function(dummies)
+        dae = self._dae_tables(dummies, tables) if tables else self._dae_function(dummies)
         opts = dict(opts_key)
         horizon = opts.pop("ic_horizon", None)
         if horizon is not None and opts.get("calc_ic", True) and "first_time" not in opts:
@@ -442,6 +446,67 @@ class Model:
         key = ("dae", dummies)
         if key in self._integrators:
             return self._integrators[key]
+        dae = self._dae_plain(dummies)
+        if self._codegen:
+            from .codegen import compile_in_background, compiled
+            if self._codegen == "wait":
+                dae = compiled(dae, derivatives=False)
+            else:        # cached library at once; otherwise built while runs use the CasADi VM
+                built = compile_in_background(dae)
+                if isinstance(built, ca.Function):
+                    dae = built
+                else:
+                    self._pending_builds = {**getattr(self, "_pending_builds", {}), key: built}
+        self._integrators[key] = dae
+        return dae
+
+    def _dae_tables(self, dummies, tables):
+        """The DAE with the Real inputs of ``tables`` read from linear interpolants of model time.
+
+        The DAE function's parameter vector is ``[p, d, u]`` with each Real input a polynomial in
+        the chunk coordinate ``s``; here the coefficients of a table input are replaced, at every
+        evaluation, by the tangent line of the table at the current time (value and slope exact,
+        so a model that differentiates the input sees the table's slope). Outside the table the
+        end values are held. The tables' times and values follow ``[p, d, u]`` in the parameter
+        vector. Wraps the plain (CasADi VM) DAE function.
+        """
+        key = ("dae_tables", dummies, tables)
+        if key in self._integrators:
+            return self._integrators[key]
+        from .inputs import DEGREE
+        L = self.layout
+        base = self._dae_plain(dummies)
+        n_pd = base.size1_in(3)
+        n_data = sum(2 * n for _, n in tables)
+        tau = ca.MX.sym("t")
+        x = ca.MX.sym("x", base.size1_in(1))
+        z = ca.MX.sym("z", base.size1_in(2))
+        pd = ca.MX.sym("p", n_pd + n_data)
+        uu = ca.MX.sym("u", base.size1_in(4))
+        t = uu[1] + uu[0] * tau
+        off_u = len(L.p_names) + L.nd
+        ta, tb = pd[off_u], pd[off_u + 1]
+        s = (2 * t - ta - tb) / (tb - ta)
+        pieces, pos, off = [], 0, n_pd
+        for ia, n in sorted(tables):
+            g, v = pd[off:off + n], pd[off + n:off + 2 * n]
+            off += 2 * n
+            interp = ca.interpolant(f"input_table_{n}", "linear", [n], 1)
+            val = interp(ca.fmin(ca.fmax(t, g[0]), g[n - 1]), g, v)
+            c1 = ca.jacobian(val, tau) / uu[0] * 0.5 * (tb - ta)      # dt/dtau = uu[0]
+            pieces += [pd[pos:off_u + ia], val - c1 * s, c1, ca.MX.zeros(DEGREE - 1)]
+            pos = off_u + ia + DEGREE + 1
+        pieces.append(pd[pos:n_pd])
+        out = base(tau, x, z, ca.vertcat(*pieces), uu)
+        dae = ca.Function("dae_tables", [tau, x, z, pd, uu], out, ["t", "x", "z", "p", "u"],
+                          ["ode", "alg", "quad", "zero"])
+        self._integrators[key] = dae
+        return dae
+
+    def _dae_plain(self, dummies):
+        key = ("dae_plain", dummies)
+        if key in self._integrators:
+            return self._integrators[key]
         L = self.layout
         info = self.partition_info(dummies)
         states = info["states"]
@@ -458,16 +523,6 @@ class Model:
         xdot = ca.substitute(xdot, L.t, tt)
         dae = ca.Function("dae", [tau, x, z, pd, uu], [dt * xdot, res, ca.SX(0, 1), ca.SX(0, 1)],
                           ["t", "x", "z", "p", "u"], ["ode", "alg", "quad", "zero"])
-        if self._codegen:
-            from .codegen import compile_in_background, compiled
-            if self._codegen == "wait":
-                dae = compiled(dae, derivatives=False)
-            else:        # cached library at once; otherwise built while runs use the CasADi VM
-                built = compile_in_background(dae)
-                if isinstance(built, ca.Function):
-                    dae = built
-                else:
-                    self._pending_builds = {**getattr(self, "_pending_builds", {}), key: built}
         self.build_counts["dae_functions"] += 1
         self._integrators[key] = dae
         return dae

@@ -287,6 +287,9 @@ class Simulation:
         self.ev = _evaluators(model)
         self.time_rel = TimeRelations.of(model)
         self.defaulted_inputs = list(self.inputs.defaulted)
+        # dense Real tables are evaluated inside the DAE (no chunk boundary per breakpoint)
+        self.tables_key = self.inputs.use_dae_tables(self.time_rel.input_columns)
+        self.table_data = self.inputs.table_data()
 
     # ------------------------------------------------------------------ helpers
     def _grid(self):
@@ -326,6 +329,16 @@ class Simulation:
 
     def _d(self, dv, r, c):
         return np.concatenate([dv, r, c])
+
+    def _u_at(self, t):
+        """The chunk's input vector as the DAE sees it at time t (tables inside the DAE exact)."""
+        return self.inputs.patch(self.u_chunk, t) if self.tables_key else self.u_chunk
+
+    def _u_cols(self, ts):
+        """``(u, mapped)``: the input argument for a column evaluation at the times ``ts``."""
+        if self.tables_key:
+            return self.inputs.patch(self.u_chunk, np.asarray(ts, dtype=float)), True
+        return self.u_chunk, False
 
     def _record(self, t, w, d, u):
         self.rows_t.append(t)
@@ -367,7 +380,7 @@ class Simulation:
         L = m.layout
         grid = self._grid()
         self.inputs.prepare(np.union1d(grid, np.linspace(self.t0, self.t1, 2001)))
-        u0 = self.inputs.vector(self.t0, min(self.t0 + self.detect_dt, self.t1))
+        u0 = self.inputs.patch(self.inputs.vector(self.t0, min(self.t0 + self.detect_dt, self.t1)), self.t0)
         w_start, fixed = start_vector(m, self.start)
         dv = L.dv_start.copy()
         c = np.ones(self.nc)          # when conditions true at start do not fire (Modelica)
@@ -456,14 +469,14 @@ class Simulation:
                     # at a time event the event iteration records the left and right limits
                     self._record_chunk(pts, W, d, u, len(pts) - 1 if at_event else len(pts))
                     if at_event:
-                        w, d = self._time_event(t, w, d, u, plan.time_event)
+                        w, d = self._time_event(t, w, d, self._u_at(t), plan.time_event)
                         hit = True       # restart short, like after any event
                     elif complete and plan.input_break and t < self.t1:
                         w, d = self._input_break(t, w, d, plan)
                 else:
                     k, te, we, crossed = hit
                     self._record_chunk(pts, W, d, u, k)
-                    w, d = self._state_event(te, we, d, u, crossed)
+                    w, d = self._state_event(te, we, d, self._u_at(te), crossed)
                     t = te
                 self._adapt(t, w, d, hit is not None, complete, plan.selection_ok)
                 self.progress.update(t)
@@ -553,7 +566,7 @@ class Simulation:
         out = self.out_set
         for k in range(upto):
             if round(float(pts[k]), 12) in out:
-                self._record(float(pts[k]), W[:, k], d, u)
+                self._record(float(pts[k]), W[:, k], d, self._u_at(float(pts[k])) if self.tables_key else u)
 
     def _time_event(self, t, w, d, u, time_event):
         t_ev, crossed = time_event
@@ -566,7 +579,7 @@ class Simulation:
         """End of an input piece. Breakpoints of a linear (continuous) table only end the chunk
         (IDAS restarts with the next piece's polynomial, no event iteration, nothing in
         ``res.events``); discrete input switches run the event iteration."""
-        u = self.inputs.vector(t, min(t + self.detect_dt, self.t1))
+        u = self.inputs.patch(self.inputs.vector(t, min(t + self.detect_dt, self.t1)), t)
         if t not in self.tevents_event:
             self.u_chunk = u
             self.stats["input_breakpoints"] += 1
@@ -688,13 +701,13 @@ class Simulation:
         n = len(pts)
         info = m.partition_info(self.dummies)
         states, zrem, elim = info["states"], info["zrem"], info["elim"]
-        integ = m.integrator(self.dummies, n, self.opts_key if opts is None else opts)
+        integ = m.integrator(self.dummies, n, self.opts_key if opts is None else opts, self.tables_key)
         tk = np.concatenate([[t], pts])
         dt = np.diff(tk)
         c = tk[:-1] - dt * np.arange(n)
         self._call_grid = tk
         U = np.vstack([dt, c])
-        pd = np.concatenate([self.p, d, self.u_chunk])
+        pd = np.concatenate([self.p, d, self.u_chunk, self.table_data])
         t_in = _time.perf_counter()
         try:
             with self._stderr:
@@ -712,8 +725,9 @@ class Simulation:
         W[states, :] = X
         W[zrem, :] = Z
         if elim:
-            W[elim, :] = self.ev.get(info["reconstruct"], n, (True, True, False, False, False, True))(
-                X, Z, self.p, d, self.u_chunk, np.asarray(pts, dtype=float))[0].reshape(len(elim), n)
+            uc, um = self._u_cols(pts)
+            W[elim, :] = self.ev.get(info["reconstruct"], n, (True, True, False, False, um, True))(
+                X, Z, self.p, d, uc, np.asarray(pts, dtype=float))[0].reshape(len(elim), n)
         return W
 
     def _call_robust(self, t, w, d, pts):
@@ -778,7 +792,7 @@ class Simulation:
         if not self._choice_cache[key]:
             return None          # every stage is square: nothing to re-select
         for k in range(len(pts)):
-            u = self.u_chunk
+            u = self._u_at(float(pts[k]))
             q = selection_quality(red, self.dummies, self._jac_fn(W[:, k], d, u, pts[k]))
             if q < threshold:
                 return k
@@ -822,8 +836,9 @@ class Simulation:
     def _indicators(self, Wk, d, tk):
         m = self.m
         n = len(tk)
-        G, GD = self.ev.get(self.ev.f_ind_both, n, (True, False, False, False, True))(
-            Wk, self.p, d, self.u_chunk, np.asarray(tk, dtype=float))
+        uc, um = self._u_cols(tk)
+        G, GD = self.ev.get(self.ev.f_ind_both, n, (True, False, False, um, True))(
+            Wk, self.p, d, uc, np.asarray(tk, dtype=float))
         return G.reshape(self.nr, n), GD.reshape(self.nr, n)
 
     def _detect(self, t, w, d, pts, W):
@@ -851,7 +866,7 @@ class Simulation:
             if idx.size and not suspect[:, k - k0].any() and not m.relation_in_equations[idx].any():
                 dd = d.copy()
                 dd[self.nv + idx] = S[idx, k - k0 + 1]
-                dv_new, cond, fire, _ = self._evt(Wk[:, k + 1], self.p, dd, self.u_chunk, tk[k + 1])
+                dv_new, cond, fire, _ = self._evt(Wk[:, k + 1], self.p, dd, self._u_at(tk[k + 1]), tk[k + 1])
                 if not fire.any() and np.array_equal(dv_new, d[:self.nv]):
                     dd[self.nv + self.nr:] = cond
                     d = dd
@@ -1049,7 +1064,7 @@ class Simulation:
         red = self.m.reduced
         if not red.index_reduced:
             return
-        jac = self._jac_fn(w, d, self.u_chunk, t)
+        jac = self._jac_fn(w, d, self._u_at(t), t)
         q = selection_quality(red, self.dummies, jac)
         if q < 0.5:
             new = select_dummies(red, jac)

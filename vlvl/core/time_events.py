@@ -33,6 +33,9 @@ class TimeRelations:
         self.n = len(self.rows)
         self._cache = {}
         self.grid = None
+        #: input-vector columns read by these relations (their instants come from the chunk's
+        #: input polynomials, so such inputs stay chunked: InputSet.use_dae_tables)
+        self.input_columns = frozenset()
         if not self.n:
             return
         L = model.layout
@@ -42,6 +45,8 @@ class TimeRelations:
         self.affine = np.array([not ca.depends_on(slope[j], L.t) for j in range(self.n)], dtype=bool)
         self.on_inputs = np.array([bool(L.uin) and ca.depends_on(gt[j], L.U) for j in range(self.n)],
                                   dtype=bool)
+        if self.on_inputs.any():
+            self.input_columns = frozenset(int(k) for k in ca.jacobian(gt, L.U).sparsity().get_col())
         jd = ca.jacobian(gt, L.D).sparsity() if L.nd else None
         nv = len(L.dv)
         rows_nz = np.asarray(jd.row(), dtype=np.int64) if jd is not None else np.zeros(0, np.int64)

@@ -8,13 +8,13 @@ T_CMD = 0.1       # s, rising edge of deployCmd in every bench
 
 class LegOnFixedStructure(vl.Component):
     """One LegSimple on a structure at rest, without gravity (the free-fall condition of paper §8.3 seen
-    from the vehicle), command ``deployCmd``."""
+    from the vehicle) unless ``g`` is given, command ``deployCmd``; ``deployed`` starts it latched."""
 
-    def __init__(self, delay=0.05, **kw):
+    def __init__(self, delay=0.05, g=0.0, deployed=False, **kw):
         super().__init__(**kw)
-        self.world = World(g=0.0, n=[0.0, 0.0, -1.0])
+        self.world = World(g=g, n=[0.0, 0.0, -1.0])
         self.fixed = Fixed(r=[0.0, 0.0, 0.0])
-        self.leg = LegSimple(delay=delay)
+        self.leg = LegSimple(delay=delay, deployed=deployed)
         self.deployCmd = vl.BooleanInput(description="Deployment command")
         self.connect(self.fixed.frame_b, self.leg.frame_struct)
         self.connect(self.deployCmd, self.leg.deployCmd)

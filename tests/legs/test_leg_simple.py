@@ -138,3 +138,23 @@ def test_deployment_energy_balance(run):
     assert np.max(np.abs(KE[k] - (W_gas[k] + W_push))) < 1e-5 * KE[k][-1]
     # the latch absorbs it: at rest at the end
     assert KE[-1] < 1e-6 * KE[k][-1]
+
+
+def test_a_deployed_leg_starts_latched_and_holds_under_gravity():
+    """``LegSimple(deployed=True)``: latched from the first row at the latch angle; under gravity the
+    latch spring deflects elastically only, and stroke and foot follow the
+    closed forms of the loop at that angle; the command changes nothing."""
+    model = vlvl.compile(LegOnFixedStructure(delay=0.0, g=9.80665, deployed=True))
+    res = model.simulate(t_end=0.5, dt_out=0.01, inputs={"deployCmd": True}, **TOL)
+    assert np.all(res["leg.latched"] == 1)
+    lam = res["leg.lambda"]
+    assert lam[0] == pytest.approx(G.lambda_latch, abs=1e-12)
+    # only the elastic deflection of the latch (c_lock = 5e6 N.m/rad) under the leg's weight and gas
+    # force: a fraction of a milliradian, settled by its damping
+    assert 0.0 < np.max(np.abs(lam - G.lambda_latch)) < 1e-3
+    assert np.max(np.abs(res["leg.lambda_d"][res.t > 0.3])) < 1e-6
+    np.testing.assert_allclose(res["leg.stroke"], [G.stroke(x) for x in lam], atol=1e-9)
+    foot = np.array([G.foot(x) for x in lam])
+    np.testing.assert_allclose(res["leg.r_foot[1]"], foot[:, 0], atol=1e-9)
+    np.testing.assert_allclose(res["leg.r_foot[3]"], foot[:, 1], atol=1e-9)
+    assert not [e for e in res.events if "final latch" in e[1] or "pushOff" in e[1]]

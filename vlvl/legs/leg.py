@@ -61,6 +61,8 @@ class LegSimple(LegContract):
       latches it at ``lambda_latch`` for good (``latched``).
     * The command ``deployCmd`` is latched (``cmdLatch``) and delayed by ``delay`` (``cmdDelay``):
       ``released`` rises ``delay`` after the first rising edge of ``deployCmd``.
+    * ``deployed=True`` starts the leg at the latch angle with the latch engaged (a vehicle standing
+      on its legs, or landing with them out): the command then changes nothing.
     * ``frame_ground``: at the foot on the strut axis, ``l_foot`` beyond C, oriented like the outer
       tube (``-z`` of this frame along the strut, towards the foot).
 
@@ -118,6 +120,8 @@ class LegSimple(LegContract):
     lambda_pushoff = Parameter(math.radians(1.0), unit="rad", min=0.0, description="End of the push-off window")
     c_lock = Parameter(5.0e6, unit="N.m/rad", min=0.0, description="Stiffness of the stowage hold and final latch")
     d_lock = Parameter(3.0e4, unit="N.m.s/rad", min=0.0, description="Damping of the stowage hold and final latch")
+    deployed = Parameter(False, structural=True,
+                         description="Start deployed and latched (a vehicle standing on, or landing with, its legs out)")
 
     def __init__(self, geometry: LegGeometry | None = None, **kw):
         g = geometry if geometry is not None else LegGeometry()
@@ -135,8 +139,9 @@ class LegSimple(LegContract):
         self.mount = FixedRotation(n=[0.0, 0.0, 1.0], angle=math.degrees(az))
         self.mountA = FixedTranslation(r=[g.r_A[0], 0.0, g.r_A[1]])
         self.mountB = FixedTranslation(r=[g.r_B[0], 0.0, g.r_B[1]])
-        self.hinge = Revolute(n=[0.0, -1.0, 0.0], useAxisFlange=True, phi=Start(0.0, fixed=True),
-                              w=Start(0.0, fixed=True))
+        deployed = bool(self.deployed)
+        self.hinge = Revolute(n=[0.0, -1.0, 0.0], useAxisFlange=True,
+                              phi=Start(g.lambda_latch if deployed else 0.0, fixed=True), w=Start(0.0, fixed=True))
         rod1 = g.rRod_secondary_stowed
         self.jointRRP = JointRRP(n_a=[0.0, -1.0, 0.0], n_b=[0.0, 0.0, -1.0], rRod1_ia=list(rod1),
                                  rRod2_ib=[0.0, 0.0, 0.0], s_offset=g.c0, positiveBranch=False)
@@ -152,7 +157,9 @@ class LegSimple(LegContract):
         self.gasSpring = GasSpring(A=self.A_piston, p0=self.p0, V0=self.V0, n=self.n_gas, p_amb=self.p_amb)
         self.strutDamper = CompressionDamper(d=self.d_strut)
         self.pushOff = PushOffSpring(tau0=self.tau_pushoff, c=self.c_pushoff, phi_max=self.lambda_pushoff)
-        self.lock = DeploymentLock(phi_latch=g.lambda_latch, c=self.c_lock, d=self.d_lock)
+        # deployed: at the latch angle with the latch engaged from the start (it never opens)
+        self.lock = DeploymentLock(phi_latch=g.lambda_latch, c=self.c_lock, d=self.d_lock,
+                                   **({"locked": Start(True)} if deployed else {}))
         self.cmdLatch = Latch()
         self.cmdDelay = OnDelay(delayTime=self.delay)
 

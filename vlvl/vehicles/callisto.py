@@ -81,13 +81,13 @@ CALLISTO_LIFTOFF_MASS = 4000.0  # kg, "around four tonnes"
 CALLISTO_MAX_THRUST = 40.0e3    # N
 
 
-def callisto_legs():
+def callisto_legs(deployed: bool = False):
     """The default legs variant of Callisto: :class:`~vlvl.legs.LegsAssembly` of four
     :class:`~vlvl.legs.LegSimple` at azimuths 0, 90, 180, 270 deg (``leg[1]`` on ``+x_S``), the
     assumed CALLISTO-class geometry (:class:`~vlvl.legs.LegGeometry` defaults, ``docs/legs.md``),
-    no command delays."""
+    no command delays; ``deployed=True`` starts them deployed and latched."""
     from ..legs import LegsAssembly
-    return LegsAssembly()
+    return LegsAssembly(leg_kw={"deployed": True}) if deployed else LegsAssembly()
 
 
 def dry_body_without_legs(dry: dict, legs) -> dict:

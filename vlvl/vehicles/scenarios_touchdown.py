@@ -41,7 +41,7 @@ from ..blocks.sources import BooleanConstant, Constant
 from ..contact import ContactPoints, Ground, skirt_and_side_points
 from ..core import BooleanInput, BooleanOutput, Component, Parameter, RealInput, RealOutput
 from ..multibody import VectorConstant
-from .callisto import CALLISTO_DIAMETER, Callisto, propellant_load
+from .callisto import callisto_legs, CALLISTO_DIAMETER, Callisto, propellant_load
 
 DEG = math.pi / 180.0
 G0 = 9.80665
@@ -143,6 +143,9 @@ class CallistoTouchdown(Component):
         landing keeps a margin; with full tanks the touchdown sets LOX sloshing at 25 deg).
     thrust_along_body : bool
         :class:`TouchdownSequencer` thrusts along ``z_S`` (default: along the world vertical).
+    legs_deployed : bool
+        Start with the legs deployed and latched (``LegSimple.deployed``): the vehicle can start
+        just above the ground, skipping the deployment phase.
     """
 
     h0 = Parameter(4.5, structural=True, description="Initial height of the vehicle base")
@@ -151,6 +154,7 @@ class CallistoTouchdown(Component):
     w0 = Parameter((0.0, 0.0, 0.0), structural=True, description="Initial angular velocity (world)")
     load = Parameter(LOAD, structural=True, description="Propellant on board, fraction of the lift-off load")
     thrust_along_body = Parameter(False, structural=True, description="Sequencer thrust along z_S")
+    legs_deployed = Parameter(False, structural=True, description="Start with the legs deployed and latched")
 
     def __init__(self, contact=None, **kw):
         super().__init__(**kw)
@@ -158,6 +162,7 @@ class CallistoTouchdown(Component):
         # (tunable slopes about x and y, default flat), so a campaign can disperse the slope
         ground = Ground(moving=True, roll_phase=math.pi / 2, pitch_phase=math.pi / 2)
         self.vehicle = Callisto(enable_legs=True, load=float(self.load), ground=ground,
+                                legsAssembly=callisto_legs(deployed=bool(self.legs_deployed)),
                                 contact=contact if contact is not None else callisto_contact(),
                                 r_0_start=[0.0, 0.0, float(self.h0)], v_0_start=list(self.v0),
                                 angles_start=list(self.angles0), w_0_start=list(self.w0))
@@ -264,7 +269,38 @@ def _tipover() -> Scenario:
     )
 
 
+#: Start of ``callisto-standing``: feet this far above the ground, descending at this speed (m, m/s).
+STANDING_CLEARANCE, STANDING_DESCENT = 0.01, 0.2
+
+
+def standing_start_height(clearance: float = STANDING_CLEARANCE) -> float:
+    """Height of the F_S origin that puts the deployed, unloaded feet ``clearance`` above the ground
+    (closed form of the leg loop at the latch angle, :meth:`~vlvl.legs.LegGeometry.foot`)."""
+    from ..legs import LegGeometry
+    g = LegGeometry()
+    return -float(g.foot(g.lambda_latch)[1]) + float(clearance)
+
+
+def _standing() -> Scenario:
+    return Scenario(
+        name="callisto-standing",
+        description="Callisto with its legs deployed and latched from the start, upright, feet 1 cm above the "
+                    "ground at 0.2 m/s, engine cut at the first foot contact: it settles on its legs within a "
+                    "second (the rest state: foot forces = weight, static penetrations)",
+        build=lambda: CallistoTouchdown(h0=standing_start_height(), v0=(0.0, 0.0, -STANDING_DESCENT),
+                                        angles0=(0.0, 0.0, 0.0), legs_deployed=True),
+        t_end=2.0,
+        dt_out=0.01,
+        plots=_plots(),
+        shade="sequencer.touchdown",
+        rtol=SOLVER_TOL[0],
+        atol=SOLVER_TOL[1],
+        ic_horizon=IC_HORIZON,
+    )
+
+
 SCENARIOS = {
     "callisto-touchdown": _touchdown,
     "callisto-tipover": _tipover,
+    "callisto-standing": _standing,
 }

@@ -60,6 +60,8 @@ class Evaluator:
                 self._scatter.append((rows, cols, idx))
 
     def _bind(self, k, a):
+        if a is self._args[k]:
+            return                  # the same array is bound already (its memory is read at each call)
         # CasADi stores a (rows, n) matrix column by column: that is the C order of its transpose
         if not (type(a) is np.ndarray and a.ndim == 1 and a.dtype == np.float64 and a.flags.c_contiguous):
             a = np.asarray(a, dtype=float)

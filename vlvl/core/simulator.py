@@ -21,6 +21,7 @@ Mechanism (owned by vlvl; CasADi's experimental integrator events are not used):
 from __future__ import annotations
 
 import os
+from functools import partial
 import re
 import sys
 import tempfile
@@ -28,6 +29,7 @@ import time as _time
 
 import casadi as ca
 import numpy as np
+import scipy.linalg
 
 from .errors import InitializationError, SimulationError, VlvlError, ZenoError
 from .index_reduction import select_dummies, selection_has_choice, selection_quality
@@ -40,6 +42,10 @@ from .time_events import TimeRelations
 
 _LEVELS = (1, 2, 4, 8, 16, 32, 64, 128, 256, 512, 1024)
 
+
+
+#: Algebraic systems up to this size are re-solved after events with a dense LU.
+_DENSE_NEWTON = 40
 
 
 def _norm(x) -> float:
@@ -1016,31 +1022,57 @@ class Simulation:
         alg_idx = np.asarray(algs)
         jac_z = _alg_jacobian(m, self.dummies, alg_idx)
         ev_jz = self.ev.get(jac_z)
+        dense = len(alg_idx) <= _DENSE_NEWTON
+        tt = np.array([t], dtype=float)
         for it in range(50):
             if not np.all(np.isfinite(F)):
                 break
-            J = ev_jz.sparse_first(w, self.p, d, u, np.array([t], dtype=float))   # columns: algebraics
             cs = np.maximum(scale_z, np.abs(w[alg_idx]))
-            col_of = np.repeat(np.arange(J.shape[1]), np.diff(J.indptr))
-            data = J.data * cs[col_of]
-            rs = np.zeros(J.shape[0])
-            np.maximum.at(rs, J.indices, np.abs(data))
-            rs = np.where(rs > 0, rs, 1.0)
-            err = np.max(np.abs(F) / rs)
-            if err < 1e-14:
-                return w
-            A = sp.csc_matrix((data * (1.0 / rs)[J.indices], J.indices, J.indptr), shape=J.shape)
-            try:
-                step = spla.splu(A).solve(-F / rs) * cs
-            except RuntimeError:
-                break
+            if dense:             # small systems: dense LU (no sparse-matrix construction per step)
+                A = ev_jz(w, self.p, d, u, tt)[0].reshape(len(F), len(alg_idx)) * cs[None, :]
+                rs = np.max(np.abs(A), axis=1) if A.size else np.ones(len(F))
+                rs = np.where(rs > 0, rs, 1.0)
+                err = np.max(np.abs(F) / rs)
+                if err < 1e-14:
+                    return w
+                try:
+                    lu = scipy.linalg.lu_factor(A / rs[:, None], check_finite=False)
+                except (np.linalg.LinAlgError, ValueError):
+                    break
+                if not np.all(np.isfinite(lu[0])) or np.min(np.abs(np.diag(lu[0]))) == 0.0:
+                    break
+                solve = partial(scipy.linalg.lu_solve, lu, check_finite=False)
+                step = solve(-F / rs) * cs
+            else:
+                J = ev_jz.sparse_first(w, self.p, d, u, tt)   # columns: algebraics
+                col_of = np.repeat(np.arange(J.shape[1]), np.diff(J.indptr))
+                data = J.data * cs[col_of]
+                rs = np.zeros(J.shape[0])
+                np.maximum.at(rs, J.indices, np.abs(data))
+                rs = np.where(rs > 0, rs, 1.0)
+                err = np.max(np.abs(F) / rs)
+                if err < 1e-14:
+                    return w
+                A = sp.csc_matrix((data * (1.0 / rs)[J.indices], J.indices, J.indptr), shape=J.shape)
+                try:
+                    solve = spla.splu(A).solve
+                except RuntimeError:
+                    break
+                step = solve(-F / rs) * cs
             base = _norm(F / rs)
+            size = _norm(step / cs)
             lam = 1.0
             for _ in range(20):
                 wt = w.copy()
                 wt[alg_idx] += lam * step
                 Ft = self._res(wt, self.p, d, u, t)
                 if np.all(np.isfinite(Ft)) and _norm(Ft / rs) < (1 - 1e-4 * lam) * base + 1e-300:
+                    break
+                # natural monotonicity (Deuflhard): the next simplified Newton correction, with the
+                # same factorization, is smaller than this step. Accepts the full step where a
+                # bilinear output equation (a loss power v*i) makes the residual grow while the
+                # iterate has jumped to the new mode's solution (a switch's large step).
+                if np.all(np.isfinite(Ft)) and _norm(solve(-Ft / rs)) < (1 - 0.25 * lam) * size:
                     break
                 lam *= 0.5
                 if lam < 1.0 and err < 1e-11:

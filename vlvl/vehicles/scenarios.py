@@ -35,7 +35,7 @@ import math
 
 import casadi as ca
 
-from ..apps.scenarios import Scenario
+from ..core.scenario import Scenario
 from ..core import BooleanOutput, Component, Parameter, RealInput, RealOutput
 from .callisto import Callisto
 from .generic_vehicle import GenericVehicle

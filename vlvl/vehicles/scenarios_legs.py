@@ -17,7 +17,7 @@ Model ``callisto-legs``: ``Callisto(enable_legs=True)`` (no delays).
 """
 from __future__ import annotations
 
-from ..apps.scenarios import Scenario
+from ..core.scenario import Scenario
 from .callisto import Callisto
 
 #: Start height of the base (m), command time (s) and per-leg delay (s), paper §8.3.

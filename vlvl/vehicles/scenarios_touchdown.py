@@ -36,7 +36,7 @@ import math
 
 import casadi as ca
 
-from ..apps.scenarios import Scenario
+from ..core.scenario import Scenario
 from ..blocks.sources import BooleanConstant, Constant
 from ..contact import ContactPoints, Ground, skirt_and_side_points
 from ..core import BooleanInput, BooleanOutput, Component, Parameter, RealInput, RealOutput

@@ -19,7 +19,7 @@ from __future__ import annotations
 
 import casadi as ca
 
-from ..apps.scenarios import Scenario
+from ..core.scenario import Scenario
 from ..core import Component, RealInput, RealOutput
 from .callisto import Callisto
 from .scenarios import START_ALTITUDE, AttitudeController

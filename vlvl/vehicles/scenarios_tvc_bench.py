@@ -16,7 +16,7 @@ torque (C* and C_em) and current, actuator force.
 """
 from __future__ import annotations
 
-from ..apps.scenarios import Scenario
+from ..core.scenario import Scenario
 from ..tvc.assemblies import EmaTestBench
 from ..tvc.mpt import MptAdvanced, MptBasic
 from ..tvc.parameters import EmaBenchParameters

@@ -4,7 +4,7 @@ workers, projected time of 1,000 dispersed runs.
 Usage::
 
     python benchmarks/bench_campaign.py                  # callisto-slosh, 10 s per run, 8 runs
-    python benchmarks/bench_campaign.py --t-end 50 --runs 16
+    python benchmarks/bench_campaign.py --t-end 50 --runs 48     # the speed-up goal: start-up amortized
     python benchmarks/bench_campaign.py --scenario NAME
 
 Figures (all measured in this run):
@@ -75,7 +75,7 @@ def main(argv=None):
         c.run(workers=0)
         t_files = time.perf_counter() - t0 - t_seq   # + per-run JSON rows, table, summary, plots
 
-    times = {}
+    times, busy = {}, {}
     for n in (1, 2):
         cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None,
                                silence_logs=40)
@@ -83,6 +83,7 @@ def main(argv=None):
         t0 = time.perf_counter()
         res = camp.run(client=client)
         times[n] = time.perf_counter() - t0
+        busy[n] = sum(r["wall_time"] for r in res.rows) / n       # per worker, inside run_one
         client.close()
         cluster.close()
         assert res.summary()["ok"] == args.runs
@@ -99,6 +100,11 @@ def main(argv=None):
     print(f"{'dask, 1 worker':<42}{times[1]:>12.2f}{times[1] / t_bare:>12.3f}")
     print(f"{'dask, 2 workers':<42}{times[2]:>12.2f}{times[2] / t_bare:>12.3f}"
           f"   speed-up 1->2 workers {times[1] / times[2]:.2f} (goal >= 1.8)")
+    for n in (1, 2):
+        print(f"  {n} worker(s): runs {busy[n]:.2f} s per worker, the rest {times[n] - busy[n]:.2f} s (model transfer, "
+              f"scheduling, the last run's tail)")
+    print("  (the first run on each worker also builds its integrators; start-up and tail are amortized over "
+          "more runs: --runs 48)")
     print(f"projected 1,000 runs on 2 workers: {1000 * per_run / 60:.1f} min "
           f"({per_run:.2f} s per run, real-time factor {args.t_end / per_run:.2f} per run and worker pair)")
 

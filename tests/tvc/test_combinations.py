@@ -27,24 +27,18 @@ def require(name):
     return getattr(mod, name)
 
 
-@pytest.mark.parametrize("motor,pde", PAIRS, ids=lambda x: x)
-@pytest.mark.parametrize("mpt", MPTS)
+#: PdeL4 switches at 10 kHz (about 24,700 events in the 0.3 s step, 100-200 s of wall each): the suite runs
+#: the full step for one of its six combinations; all six are in docs/tvc.md (scripts/tvc_report.py), and
+#: the first 3 ms of every one are compared with PdeL3 below.
+FULL_PDE_L4 = {("MptFunctional", "MotorL2")}
+COMBINATIONS = [(mpt, motor, pde) for mpt in MPTS for motor, pde in PAIRS
+                if pde != "PdeL4" or (mpt, motor) in FULL_PDE_L4]
+
+
+@pytest.mark.parametrize("mpt,motor,pde", COMBINATIONS, ids=lambda x: x)
 def test_valid_combination_settles_within_one_percent(mpt, motor, pde):
     require(motor)
     require(pde)
-    if pde == "PdeL4":
-        # (tvc-electric, integration note) PDE L4 switches at 10 kHz: the 0.3 s step is ~21000 events
-        # at a few events per wall second with the current event iteration (hours); its behaviour is
-        # checked on 3 ms in tests/tvc/test_pde_foc.py (L4 ~ L3, i_sq ripple)
-        pytest.skip("PdeL4 over the 0.3 s bench step is too slow for the suite (see tests/tvc/test_pde_foc.py)")
-    if mpt == "MptAdvanced" and motor == "MotorL2":
-        # (open) the stuck mode of the screw friction (the start: v_r = 0, locked) cannot be integrated
-        # with the lossless PMSM: the event localization of the break-away right after t = 0 fails on
-        # its first sub-interval with every IDAS option set (IDACalcIC: IDA_LINESEARCH_FAIL; also with
-        # F_cl = F_st = 0, F_p = 0, x0 = 0 or the continuous backlash, so neither the friction law nor
-        # the backlash causes it). MotorL3 (the same PMSM with its losses) runs: see the report
-        pytest.skip("MptAdvanced with EM L2: the locked-friction start does not integrate (IDA_LINESEARCH_FAIL), "
-                    "open issue")
     res = run(mpt=mpt, motor=motor, pde=pde, t_end=0.3)
     x = res["bus.x"]
     assert abs(res.final("bus.x") - STEP) < 0.01 * STEP
@@ -53,6 +47,21 @@ def test_valid_combination_settles_within_one_percent(mpt, motor, pde):
     # the actuator force holds the flex seal at the end: K theta / L = K x_load / L^2 (+- damping, friction)
     K, L = 15200.0 * 180 / np.pi, 1.35
     assert res.final("bus.F") == pytest.approx(K * res.final("bus.x_load") / L ** 2, rel=0.02)
+
+
+@pytest.mark.parametrize("motor", ["MotorL2", "MotorL3"])
+@pytest.mark.parametrize("mpt", MPTS)
+def test_every_pde_l4_combination_integrates_and_follows_pde_l3(mpt, motor):
+    """The first 3 ms of the step (about 230 switching events, through the inverter's first
+    commutations) with every MPT and phase-family motor: PdeL4 runs and its stroke follows PdeL3's
+    (the average of the PWM voltage is L3's ideal source)."""
+    require(motor)
+    l4 = run(mpt=mpt, motor=motor, pde="PdeL4", t_end=0.003, dt_out=2e-5)
+    l3 = run(mpt=mpt, motor=motor, pde="PdeL3", t_end=0.003, dt_out=2e-5)
+    assert l4.stats["events"] > 150                            # it switches (10 kHz, 6 per period)
+    x4, x3 = l4.final("bus.x"), l3.final("bus.x")
+    assert x3 > 1e-5                                           # moving: about 0.05 mm after 3 ms
+    assert x4 == pytest.approx(x3, rel=0.05)
 
 
 INVALID = [("MotorL1", "PdeL3"), ("MotorL1", "PdeL4"), ("MotorL2", "PdeL1"), ("MotorL2", "PdeL2"),

@@ -45,7 +45,7 @@ _LEVELS = (1, 2, 4, 8, 16, 32, 64, 128, 256, 512, 1024)
 
 
 #: Algebraic systems up to this size are re-solved after events with a dense LU.
-_DENSE_NEWTON = 40
+_DENSE_NEWTON = 120
 
 
 def _norm(x) -> float:
@@ -286,7 +286,7 @@ class Simulation:
         self.stats = {"steps": 0, "residual_evaluations": 0, "jacobian_evaluations": 0, "integrator_calls": 0,
                       "events": 0, "state_events": 0, "time_events": 0, "event_iterations": 0,
                       "state_reselections": 0, "robust_calls": 0, "option_fallbacks": 0, "calc_ic_shortenings": 0,
-                      "silent_relation_updates": 0, "input_breakpoints": 0, "time_in_idas": 0.0}
+                      "silent_relation_updates": 0, "input_breakpoints": 0, "short_restarts": 0, "time_in_idas": 0.0}
         L = model.layout
         self.nv, self.nr, self.nc = len(L.dv), len(L.r), len(L.c)
         self.strict = model.relation_strict
@@ -559,6 +559,9 @@ class Simulation:
         """
         n_try = len(plan.pts)
         W, ok_upto = self._integrate(t, w, d, plan.pts)
+        if ok_upto < 0:                 # only a short stretch into the first interval integrated
+            plan.selection_ok = True
+            return W, np.array([self._short_t]), False
         pts = plan.pts[:ok_upto]
         k_bad = self._first_bad_selection(pts, W, d)
         if k_bad is not None:
@@ -769,12 +772,30 @@ class Simulation:
         n = len(pts)
         while True:
             try:
-                return self._call_robust(t, w, d, pts[:n]), n
+                W = self._call_robust(t, w, d, pts[:n])
+                self._short_streak = 0
+                return W, n
             except RuntimeError as exc:
                 if n > 1:
                     # an event or a degenerate state selection inside may have broken the stretch
                     n = _level_below(n)
                     continue
+                # one interval fails: try a short stretch into it (a restart after a switching
+                # event whose first steps over the whole interval fail; a short call succeeds and
+                # the next one starts from a settled point)
+                streak = getattr(self, "_short_streak", 0)
+                for frac in ((1e-3, 1e-6) if streak < 20 else ()):      # no crawl: 20 in a row at most
+                    ts = t + (float(pts[0]) - t) * frac
+                    if not ts > t:
+                        break
+                    try:
+                        W = self._call_robust(t, w, d, np.array([ts]))
+                    except RuntimeError:
+                        continue
+                    self._short_t = ts
+                    self._short_streak = streak + 1
+                    self.stats["short_restarts"] += 1
+                    return W, -1
                 msg = self._model_time_text(str(exc))
                 detail = re.findall(r'(IDA_\w+|"[A-Z_]+")', msg)
                 said = getattr(self, "_last_solver_text", "")

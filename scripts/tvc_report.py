@@ -191,8 +191,9 @@ model (Eq. 3, with the load spring/damper when given) at `(s^2 + 2 zeta omega_n 
 
 def section_combinations(runs):
     lines = ["## Every available combination on the 10 mm step", "",
-             "MPT x (EM, PDE) on the bench, 0.3 s simulated; the variants of the other helpers appear "
-             "when they are on main. Wall times were measured on a shared 2-core machine under load.", "",
+             "All 18 valid MPT x (EM, PDE) combinations on the bench, 0.3 s simulated (the suite runs the full "
+             "step for 13 of them and the first 3 ms of every PdeL4 one: tests/tvc/test_combinations.py). Wall "
+             "times were measured on a shared 2-core machine under load.", "",
              "| MPT | EM | PDE | overshoot [%] | 1 % settling [s] | final x [mm] | max F [kN] | compile [s] | simulate [s] |",
              "|---|---|---|---|---|---|---|---|---|"]
     for mpt in ("MptFunctional", "MptBasic", "MptAdvanced"):

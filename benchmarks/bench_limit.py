@@ -87,6 +87,8 @@ def hand_integrator(n):
     grid = np.arange(DT_OUT, T_END + 1e-9, DT_OUT)
     integ = ca.integrator("hand", "idas", dae, 0.0, grid,
                           {"abstol": ATOL, "reltol": RTOL, "max_num_steps": 100000, "calc_ic": True})
+    # consistent accelerations at the start (a = M^-1 f): IDACalcIC's line search fails from a = 0
+    integ.accelerations = ca.Function("accelerations", [q, v], [ca.solve(M, f)])
     return integ
 
 
@@ -97,7 +99,7 @@ def bench_chain(n, repeat):
     walls = []
     for _ in range(repeat):
         t0 = time.perf_counter()
-        r = integ(x0=x0, z0=np.zeros(n))
+        r = integ(x0=x0, z0=np.asarray(integ.accelerations(x0[:n], x0[n:])).ravel())
         walls.append(time.perf_counter() - t0)
     out["hand"] = min(walls)
     q_hand = np.asarray(r["xf"])[:n, -1]
@@ -137,8 +139,8 @@ def ideal_cost(codegen, t_end=None):
     dae = next(v for k, v in model._integrators.items() if isinstance(k, tuple) and k and k[0] == "dae")
     ext = dae if dae.class_name() == "External" else cg.compiled(dae, derivatives=False)
     costs = {}
-    for name, outs in cg._IDAS_FACTORIES:
-        fn = ext.factory(name, cg._DAE_IN, outs)
+    for name, ins, outs in cg._IDAS_FACTORIES:
+        fn = ext.factory(name, ins, outs)
         ev = Evaluator(fn)
         args = [np.random.default_rng(1).uniform(0.5, 1.5, fn.nnz_in(i)) for i in range(fn.n_in())]
         ev(*args)

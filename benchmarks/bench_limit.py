@@ -42,6 +42,9 @@ from vlvl.multibody import BodyShape, Revolute, World  # noqa: E402
 
 L_LINK, MASS, J_LINK, G = 0.5, 1.0, 0.01, 9.80665      # G: World default (g_n)
 T_END, DT_OUT, RTOL, ATOL = 5.0, 0.01, 1e-8, 1e-10
+#: the accelerations (algebraic) out of the error test, as usual for index-1 mechanics: with them in
+#: it the hand-written chain of 32 fails (IDA_CONV_FAIL near t = 4.95 s)
+SUPPRESS_ALGEBRAIC = True
 
 
 def q_start(n):
@@ -86,7 +89,8 @@ def hand_integrator(n):
     dae = {"x": ca.vertcat(q, v), "z": a, "ode": ca.vertcat(v, a), "alg": M @ a - f}
     grid = np.arange(DT_OUT, T_END + 1e-9, DT_OUT)
     integ = ca.integrator("hand", "idas", dae, 0.0, grid,
-                          {"abstol": ATOL, "reltol": RTOL, "max_num_steps": 100000, "calc_ic": True})
+                          {"abstol": ATOL, "reltol": RTOL, "max_num_steps": 100000, "calc_ic": True,
+                           "suppress_algebraic": SUPPRESS_ALGEBRAIC})
     # consistent accelerations at the start (a = M^-1 f): IDACalcIC's line search fails from a = 0
     integ.accelerations = ca.Function("accelerations", [q, v], [ca.solve(M, f)])
     return integ

@@ -218,7 +218,7 @@ WHERE = [
     "so each step costs more than in a hand-reduced `M a = f`: the remaining factor against the hand-written "
     "chain is IDAS work on a larger system (more steps and a larger Jacobian), not Python around it.",
     "* **Events**: each event runs the event iteration in Python (relation update, `when` clauses, a "
-    "consistent re-solve of the algebraic unknowns with a sparse LU, an IDAS restart). A few milliseconds per "
+    "consistent re-solve of the algebraic unknowns (dense LU up to 120 unknowns, sparse above), an IDAS restart). A few milliseconds per "
     "event: far from the 5,000 time events per second goal, which needs the event iteration and the restart in "
     "compiled code.",
     "* **Callables as inputs** are interpolated per chunk (degree-5 Chebyshev, error below 1e-3 rtol); fast "

@@ -345,6 +345,28 @@ def section_vehicle():
         res = m.simulate(t_end=3.0, dt_out=0.02, params=params)
         walls[label] = (time.perf_counter() - t0, res.stats["steps"], res.stats["jacobian_evaluations"])
     (w0, s0, j0), (w1, s1, j1) = walls.values()
+    # the full flight of the registered scenario, as `vlvl run callisto-tvc` runs it
+    sc = get_scenario("callisto-tvc")
+    mf = vl.compile(sc.build())
+    t0 = time.perf_counter()
+    try:
+        rf, failed = mf.simulate(t_end=sc.t_end, dt_out=sc.dt_out, inputs=sc.inputs or None,
+                                 params=dict(sc.params) or None, progress=False, **sc.solver_options()), ""
+    except vl.VlvlError as exc:
+        rf, failed = exc.result, str(exc).splitlines()[0]
+    wf = time.perf_counter() - t0
+    sf = rf.stats
+    if failed:
+        flight = (f"Open: the full flight stops at t = {rf.t[-1]:.2f} s of {sc.t_end:g} s ({failed}); "
+                  f"{wf:.1f} s of wall.")
+    else:
+        flight = (f"The full {sc.t_end:g} s flight (`vlvl run callisto-tvc`, which writes MCAP, CSV and PNGs) "
+                  f"completes: {wf:.1f} s of wall (real-time factor {sc.t_end / wf:.2f}), {sf['events']} events, "
+                  f"{sf['steps']} steps, {sf['option_fallbacks']} IDAS option fallbacks (a call retried with "
+                  f"another option set)"
+                  + (f", {sf['short_restarts']} short restarts (a failing interval retried on a short stretch "
+                     f"into it)" if sf.get("short_restarts") else "")
+                  + "; `benchmarks/bench_tvc.py --phases` times it phase by phase.")
     return f"""{VEHICLE_BEGIN}
 
 ## Callisto with the TVC (`TvcSystemV1`, scenario `callisto-tvc`)
@@ -362,8 +384,8 @@ M_s = {load['M_s']:.0f} kg, K_s = {load['K_s']:.3g} N/m, D_s = {load['D_s']:.0f}
 imposed loop zeta = 0.7, omega_n = 40.3 rad/s, integral pole 2 rad/s: K_x = {gains.K_x:.0f} rad/(s.m),
 K_w = {gains.K_w:.4f} N.m.s/rad, K_i = {gains.K_i:.4f} N.m/rad, K_ff = {gains.K_ff:.1f} N.m/m.
 
-`Callisto(enable_tvc=True)` still selects `NoTvc` (vlvl/vehicles/callisto.py); `callisto-tvc` fills the
-slot with `TvcSystemV1` explicitly. Its controller (`TvcAttitudeController`) is the PD law of
+`Callisto(enable_tvc=True)` fills the TVC slot with `TvcSystemV1` (default `False`: `NoTvc`, the ideal
+gimbal); `callisto-tvc` does so explicitly. Its controller (`TvcAttitudeController`) is the PD law of
 `callisto-slosh` with gimbal outputs beta1 = -delta_x, beta2 = -delta_y and the thrust {{0, 0, T}} along
 the engine axis.
 
@@ -385,13 +407,7 @@ falls back to `suppress_algebraic` (kept for the later runs of the model); `benc
 
 The gimbal is centred during the coast (zero commands while `suppressSloshing` is true): commanded
 by the PD law with the engine off, the EMAs swung the engine against the RCS and IDAS stopped in the
-coast. Open: the full flight does not reach 50 s. Depending on the IDAS option order the model has
-learnt from earlier runs, it stops at t = 44 s (start of the last tilt ramp, `theta_final`: IDAS cannot
-restart, corrector failures down to h ~ 1e-18 s; `TvcSystemIdeal` stops there too, so the EMA levels
-are not the cause) or near t = 49.6 s (state event of the LH2 tank's table breakpoint
-`155.868 < tank[2].tables.m_liq`, where the event localization lets the raw IDAS error through and
-`vlvl run` writes no partial result). Measured with `benchmarks/bench_tvc.py --phases` and `vlvl run
-callisto-tvc`, not re-run here.
+coast. {flight}
 
 {VEHICLE_END}
 """

@@ -411,3 +411,26 @@ def test_initial_liquid_mass_is_a_load_argument_and_an_ordinary_start_override()
     assert res["tanks.tank[1].fill"][0] == pytest.approx(0.3 * H, rel=1e-9)
     # the static load on the structure is the weight of that liquid
     assert -res["tanks.f_liq[3]"][0] == pytest.approx(0.3 * full * G, rel=1e-8)
+
+
+def test_pendulum_beyond_theta_max_is_reported_not_silent():
+    """The analog is valid for |theta| <= theta_max: a tank released at 0.2 rad with theta_max = 0.1 rad
+    reports its excursion (res.metadata["validity"], a ValidityWarning naming the tank and the mode); the
+    same release with the default theta_max (0.35 rad) reports nothing."""
+    import warnings
+    tank = Tank.cylinder(1.0, 3.0, 1000.0, fill0=1.3, n_modes=1, theta_start=[[0.2, 0.0]])
+    model = vl.compile(FixedTankRig(tank))
+    runs = {}
+    for theta_max in (0.35, 0.1):
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            res = model.simulate(t_end=2.0, dt_out=0.01, inputs=dict(mdot=0.0, suppress=False),
+                                 params={"tank.theta_max": theta_max})
+        runs[theta_max] = (res, [w for w in caught if issubclass(w.category, vl.ValidityWarning)])
+    res, caught = runs[0.35]
+    assert res.metadata["validity"] == [] and caught == []
+    res, caught = runs[0.1]
+    (v,) = res.metadata["validity"]
+    assert v["name"] == "tank.theta1_norm[1]" and v["component"] == "tank" and v["t_first"] == 0.0
+    assert v["worst"] == pytest.approx(2.0, rel=1e-6)                     # 0.2 rad / 0.1 rad at the release
+    assert len(caught) == 1 and "slosh mode 1" in str(caught[0].message)

@@ -1,7 +1,7 @@
 """vlvl core: declarations, connectors, components, slots, flattening and the compile pipeline."""
 from .errors import (VlvlError, ModelDefinitionError, MemberError, ConnectError, SlotError, ParameterError,
                      ArgumentError, OutputPathError, StructuralError, InitializationError, SimulationError,
-                     ZenoError)
+                     ZenoError, ValidityWarning)
 from .inputs import InputError
 from .declarations import Parameter, Variable, Boolean, Integer, Start, Guess, Ref, Binding
 from .connectors import (Connector, Potential, Flow, Port, Bus, SubBus, RealInput, RealOutput,

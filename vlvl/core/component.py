@@ -313,6 +313,17 @@ class Component:
         """
         self._require_ctx().add_assert(self, condition, message)
 
+    def valid_range(self, member: str, lo=None, hi=None, message: str = ""):
+        """Declare the range in which this component's model is valid for the Real variable or signal
+        ``member`` (every element): ``lo <= value <= hi`` (either bound may be ``None``).
+
+        Not a constraint and not an error: after each run the recorded values are checked and every
+        excursion is reported in ``res.metadata["validity"]`` (name, component, bound, worst value,
+        first time) and as a :class:`~vlvl.core.errors.ValidityWarning`, so a result computed outside
+        a model's validity (a slosh pendulum beyond its analog's angle limit) is never silent.
+        """
+        self._require_ctx().add_validity(self, member, lo, hi, message)
+
     def der(self, expr):
         """Time derivative of a variable or expression."""
         return self._require_ctx().der(expr)

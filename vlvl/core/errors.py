@@ -65,6 +65,11 @@ class ZenoError(SimulationError):
     """Events accumulate (chattering): too many events in a vanishing time window."""
 
 
+class ValidityWarning(UserWarning):
+    """A run left the declared validity range of a component's model (``Component.valid_range``): the
+    result is computed but outside what the model is made for. Listed in ``res.metadata["validity"]``."""
+
+
 def output_path(path, what: str = "output file"):
     """``path`` as a :class:`pathlib.Path`; anything that is not a path raises :class:`OutputPathError`."""
     import os

@@ -50,6 +50,19 @@ class FlatParam:
 
 
 @dataclass
+class FlatValidity:
+    """A range in which a model is valid (``Component.valid_range``): checked on the recorded rows after
+    a run; a value outside is reported (``res.metadata["validity"]`` and a :class:`ValidityWarning`),
+    not an error."""
+
+    names: list
+    lo: float | None
+    hi: float | None
+    message: str
+    component: str
+
+
+@dataclass
 class FlatAssert:
     """A condition on parameters that must hold for every run (Modelica ``assert``)."""
 
@@ -127,6 +140,7 @@ class FlatDAE:
     components: dict = field(default_factory=dict)  # path -> class name
     bound_parameters: dict = field(default_factory=dict)  # path -> expression of free parameters
     assertions: list[FlatAssert] = field(default_factory=list)  # parameter conditions (Modelica assert)
+    validity: list = field(default_factory=list)                # FlatValidity: ranges checked after a run
 
     def var(self, name: str) -> FlatVar:
         for v in self.variables:

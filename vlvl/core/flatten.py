@@ -21,7 +21,7 @@ from .component import Component
 from .connectors import Bus, BusSignal, Connector, SignalConnector, SignalElement
 from .declarations import Binding, Parameter, Ref, Start, Variable, element_names
 from .errors import ConnectError, ModelDefinitionError, ParameterError, VlvlError
-from .flat import DiscreteEq, FlatAssert, FlatDAE, FlatEq, FlatParam, FlatVar, WhenClause
+from .flat import DiscreteEq, FlatAssert, FlatDAE, FlatValidity, FlatEq, FlatParam, FlatVar, WhenClause
 
 _COMPARISONS = (ca.OP_EQ, ca.OP_NE, ca.OP_LT, ca.OP_LE, ca.OP_AND, ca.OP_OR, ca.OP_NOT)
 
@@ -283,6 +283,23 @@ class FlattenContext:
             raise ModelDefinitionError(f"{comp._path_or_class()}: assert_() condition may only use parameters, "
                                        f"it uses {', '.join(bad[:3])}")
         self.flat.assertions.append(FlatAssert(cond, str(message), comp.path))
+
+    def add_validity(self, comp, member, lo, hi, message):
+        where = comp._path_or_class()
+        conn = comp._ports.get(member)
+        decl = comp._decls.get(member)
+        if conn is not None and isinstance(conn, SignalConnector) and conn.vtype == "real":
+            shape = conn.shape
+        elif isinstance(decl, Variable) and not decl.discrete:
+            shape = decl.shape
+        else:
+            raise ModelDefinitionError(f"{where}: valid_range() needs a Real variable or signal of this component, "
+                                       f"got '{member}'")
+        if lo is None and hi is None:
+            raise ModelDefinitionError(f"{where}: valid_range('{member}') needs a lower or an upper bound")
+        names = element_names(f"{comp.path}.{member}" if comp.path else member, shape)
+        self.flat.validity.append(FlatValidity(list(names), None if lo is None else float(lo),
+                                               None if hi is None else float(hi), str(message), comp.path))
 
     def add_when(self, comp, condition, actions, description):
         cond = to_sx(condition)

@@ -31,7 +31,7 @@ import casadi as ca
 import numpy as np
 import scipy.linalg
 
-from .errors import InitializationError, SimulationError, VlvlError, ZenoError
+from .errors import InitializationError, SimulationError, ValidityWarning, VlvlError, ZenoError
 from .index_reduction import select_dummies, selection_has_choice, selection_quality
 from .initialization import solve_initial, start_vector
 from .evaluation import EvaluatorCache
@@ -498,7 +498,42 @@ class Simulation:
             if self.stats["wall_time"] > 0 else float("inf")
         res = self._result()
         self._check_outputs(res)
+        self._check_validity(res)
         return res
+
+    def _check_validity(self, res):
+        """Declared validity ranges (``Component.valid_range``) on the recorded rows: every excursion in
+        ``res.metadata["validity"]``, one :class:`ValidityWarning` per component and message."""
+        entries = getattr(self.m.flat, "validity", [])
+        found = []
+        for v in entries:
+            for name in v.names:
+                if name not in res:
+                    continue
+                x = np.asarray(res[name], dtype=float)
+                bad = np.zeros(x.shape, dtype=bool)
+                if v.lo is not None:
+                    bad |= x < v.lo
+                if v.hi is not None:
+                    bad |= x > v.hi
+                if not bad.any():
+                    continue
+                k = int(np.argmax(np.where(bad, np.abs(x), -np.inf)))
+                found.append({"name": name, "component": v.component or "(root)", "message": v.message,
+                              "lo": v.lo, "hi": v.hi, "worst": float(x[k]), "t_worst": float(res.t[k]),
+                              "t_first": float(res.t[int(np.argmax(bad))])})
+        res.metadata["validity"] = found
+        if found:
+            import warnings
+            seen = {}
+            for f in found:
+                seen.setdefault((f["component"], f["message"]), []).append(f)
+            for (comp, msg), fs in seen.items():
+                w = max(fs, key=lambda f: abs(f["worst"]))
+                warnings.warn(ValidityWarning(
+                    f"{self.m.name}: {comp} outside its validity from t = {min(f['t_first'] for f in fs):.6g} s "
+                    f"({msg or 'declared range'}; {w['name']} reaches {w['worst']:.4g} at t = {w['t_worst']:.6g} s, "
+                    f"range [{w['lo']}, {w['hi']}])"), stacklevel=4)
 
     # ------------------------------------------------------------------ stages
     def _setup_grids(self):

@@ -521,6 +521,9 @@ class Tank(TankContract):
             th = getattr(self, f"pendulum{i}").theta if i <= K else Z2
             self.eq(getattr(self, f"theta{i}"), th)
             self.eq(getattr(self, f"theta{i}_norm"), th / self.theta_max)
+            if i <= K:       # the pendulum analog holds for |theta| <= theta_max (the data's range)
+                self.valid_range(f"theta{i}_norm", -1.0, 1.0,
+                                 f"slosh mode {i}: pendulum angle beyond theta_max, the analog is outside its validity")
         r = self.r_tank
         n = ca.DM(self._n)
         first = tb.m0 * (r + n * tb.h0)

@@ -114,6 +114,11 @@ def combinations_table(rows):
     for r in pwm:
         lines.append(f"PdeL4 10 kHz PWM ({r['mpt']}, {r['motor']}): {r['events_per_sim_s']:.0f} events per simulated s, "
                      f"{r['events_per_wall_s']:.0f} per wall s, RTF {r['rtf']:.3g} (goal >= {GOAL_PWM_RTF})")
+        idas = r.get("time_in_idas") or 0.0
+        lines.append(f"  where the time goes: {100 * idas / r['steady_s']:.0f} % inside IDAS ({r['steps']} steps), "
+                     f"{100 * (1 - idas / r['steady_s']):.0f} % in vlvl's event iteration and restarts "
+                     f"({r['steady_s'] / max(r['events'], 1) * 1e3:.2f} ms per event; RTF {GOAL_PWM_RTF} needs "
+                     f"{r['events_per_sim_s'] * GOAL_PWM_RTF:.0f} events per wall second)")
     return "\n".join(lines)
 
 

@@ -94,6 +94,8 @@ class LegSimple(LegContract):
         Push-off spring (:class:`PushOffSpring`).
     c_lock, d_lock : N.m/rad, N.m.s/rad
         Hold and latch stiffness/damping (:class:`DeploymentLock`).
+    deployed : bool (structural)
+        Start at ``lambda_latch`` with the latch engaged (default False: stowed, ``lambda = 0``).
     Variables (outputs)
     -------------------
     lambda : rad

@@ -3,8 +3,8 @@ workers, projected time of 1,000 dispersed runs.
 
 Usage::
 
-    python benchmarks/bench_campaign.py                  # callisto-slosh, 10 s per run, 8 runs
-    python benchmarks/bench_campaign.py --t-end 50 --runs 48     # the speed-up goal: start-up amortized
+    python benchmarks/bench_campaign.py                  # callisto-slosh, 48 runs of 50 s (about 7 min)
+    python benchmarks/bench_campaign.py --runs 8 --t-end 10     # quick look (start-up not amortized)
     python benchmarks/bench_campaign.py --scenario NAME
 
 Figures (all measured in this run):
@@ -35,8 +35,10 @@ if ROOT not in sys.path:
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--scenario", default="callisto-slosh")
-    ap.add_argument("--runs", type=int, default=8)
-    ap.add_argument("--t-end", type=float, default=10.0)
+    # defaults: the regime of a real campaign, where each worker's start-up and the last run's tail are
+    # amortized (the speed-up goal is stated for it; 16 runs gave 1.72, 48 runs 1.82 here)
+    ap.add_argument("--runs", type=int, default=48)
+    ap.add_argument("--t-end", type=float, default=50.0)
     args = ap.parse_args(argv)
 
     from dask.distributed import Client, LocalCluster

@@ -181,3 +181,30 @@ def test_a_broken_entry_point_is_named(tmp_path, monkeypatch, capsys):
     monkeypatch.syspath_prepend(str(tmp_path))
     assert main(["models"]) == 1
     assert "entry point 'broken = no_such_module_xyz:Thing'" in capsys.readouterr().err
+
+
+RAMP_FILE = '''
+import vlvl as vl
+
+
+class Ramp(vl.Component):
+    """x' = 1 from 0, declared valid for x <= 0.5."""
+
+    x = vl.Variable(0.0, fixed=True)
+
+    def equations(self):
+        self.eq(self.der(self.x), 1.0)
+        self.valid_range("x", hi=0.5, message="beyond the calibrated span")
+'''
+
+
+def test_run_reports_a_validity_excursion_on_one_line(tmp_path, capsys):
+    path = tmp_path / "ramp_model.py"
+    path.write_text(RAMP_FILE)
+    rc = main(["run", f"{path}:Ramp", "--t-end", "1", "--out", str(tmp_path / "out"), "--no-plots"])
+    assert rc == 0
+    err = capsys.readouterr().err
+    lines = [ln for ln in err.splitlines() if ln.startswith("vlvl: warning:")]
+    assert len(lines) == 1
+    assert "(root) outside its validity from t = 0.5" in lines[0] and "beyond the calibrated span" in lines[0]
+    assert "ValidityWarning" not in err                   # the Python warning is folded into that line

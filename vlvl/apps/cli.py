@@ -23,12 +23,13 @@ import difflib
 import os
 import sys
 import time as _time
+import warnings
 from pathlib import Path
 
 import numpy as np
 
 from .. import __version__
-from ..core import SimulationError, VlvlError, compile as _compile
+from ..core import SimulationError, ValidityWarning, VlvlError, compile as _compile
 from ..core.errors import OutputPathError, check_writable
 from .scenarios import Registry, UnknownNameError
 
@@ -211,8 +212,10 @@ def _cmd_run(args, reg: Registry) -> int:
                 "compile_time_s": compile_time}
     print(f"{scenario.name}: model {model.name} compiled in {compile_time:.2f} s; simulating to t = {t_end:g} s")
     try:
-        res = model.simulate(t_end=t_end, dt_out=dt_out, inputs=scenario.inputs, params=params,
-                             progress=True, **scenario.solver_options())
+        with warnings.catch_warnings():        # reported below from res.metadata, one line per component
+            warnings.simplefilter("ignore", ValidityWarning)
+            res = model.simulate(t_end=t_end, dt_out=dt_out, inputs=scenario.inputs, params=params,
+                                 progress=True, **scenario.solver_options())
     except SimulationError as exc:
         partial = exc.result
         if partial is not None and len(partial.t):
@@ -221,6 +224,7 @@ def _cmd_run(args, reg: Registry) -> int:
                              f"{csv_path} and {mcap_path}\n")
         return _error(str(exc))
 
+    _report_validity(res)
     csv_path, mcap_path = _write_logs(res, model, scenario, out_dir, metadata)
     pngs = [] if args.no_plots else write_plots(res, scenario.plots, out_dir, _file_stem(scenario.name),
                                                  shade=getattr(scenario, "shade", None))
@@ -231,6 +235,18 @@ def _cmd_run(args, reg: Registry) -> int:
           f"(real-time factor {st.get('real_time_factor', float('nan')):.3g}), {len(res.events)} events, "
           f"{len(res.t)} rows")
     return EXIT_OK
+
+
+def _report_validity(res):
+    """One ``vlvl: warning:`` line per component that left its declared validity range."""
+    by = {}
+    for v in res.metadata.get("validity", []):
+        by.setdefault((v["component"], v["message"]), []).append(v)
+    for (comp, msg), vs in by.items():
+        w = max(vs, key=lambda v: abs(v["worst"]))
+        sys.stderr.write(f"vlvl: warning: {comp} outside its validity from t = {min(v['t_first'] for v in vs):.4g} s: "
+                         f"{msg or 'declared range'} ({w['name']} reaches {w['worst']:.4g} at t = {w['t_worst']:.4g} s; "
+                         f"res.metadata['validity'])\n")
 
 
 def _cmd_info(args, reg: Registry) -> int:

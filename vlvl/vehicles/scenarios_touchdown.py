@@ -234,39 +234,28 @@ _TOUCHDOWN_CAMPAIGN = {
 }
 
 
+def _scenario(name, description, build, t_end, shade="sequencer.touchdown", **kw) -> Scenario:
+    """A touchdown scenario: the common output grid, plots and solver options of the family."""
+    return Scenario(name=name, description=description, build=build, t_end=t_end, dt_out=0.01, plots=_plots(),
+                    shade=shade, rtol=SOLVER_TOL[0], atol=SOLVER_TOL[1], ic_horizon=IC_HORIZON, **kw)
+
+
 def _touchdown() -> Scenario:
-    return Scenario(
-        name="callisto-touchdown",
-        description="Callisto touchdown on four legs (paper Figs 35-36): tilt 2.5 deg, lateral 0.3 m/s, descent "
-                    "1.5 m/s; wobbles on two legs, the rocking decaying",
-        build=CallistoTouchdown,
-        t_end=8.0,
-        dt_out=0.01,
-        plots=_plots(),
-        shade="sequencer.touchdown",
-        campaign=_TOUCHDOWN_CAMPAIGN,
-        rtol=SOLVER_TOL[0],
-        atol=SOLVER_TOL[1],
-        ic_horizon=IC_HORIZON,
-    )
+    return _scenario("callisto-touchdown",
+                     "Callisto touchdown on four legs (paper Figs 35-36): tilt 2.5 deg, lateral 0.3 m/s, descent "
+                     "1.5 m/s; wobbles on two legs, the rocking decaying",
+                     CallistoTouchdown, 8.0, campaign=_TOUCHDOWN_CAMPAIGN)
 
 
 def _tipover() -> Scenario:
-    return Scenario(
-        name="callisto-tipover",
-        description="Callisto dispersed touchdown (tilt 6 deg, lateral 3 m/s, thrust along the tilted axis: "
-                    "about 5.4 m/s sideways at touchdown): pivots over one foot and tips over (event "
-                    "sequencer.tippedOver at 45 deg); the run ends at 4.7 s (about 60 deg), before the body "
-                    "reaches the ground",
-        build=lambda: CallistoTouchdown(v0=(3.0, 0.0, -1.5), angles0=(0.0, 6.0 * DEG, 0.0), thrust_along_body=True),
-        t_end=4.7,
-        dt_out=0.01,
-        plots=_plots(),
-        shade="sequencer.tippedOver",
-        rtol=SOLVER_TOL[0],
-        atol=SOLVER_TOL[1],
-        ic_horizon=IC_HORIZON,
-    )
+    return _scenario("callisto-tipover",
+                     "Callisto dispersed touchdown (tilt 6 deg, lateral 3 m/s, thrust along the tilted axis: "
+                     "about 5.4 m/s sideways at touchdown): pivots over one foot and tips over (event "
+                     "sequencer.tippedOver at 45 deg); the run ends at 4.7 s (about 60 deg), before the body "
+                     "reaches the ground",
+                     lambda: CallistoTouchdown(v0=(3.0, 0.0, -1.5), angles0=(0.0, 6.0 * DEG, 0.0),
+                                               thrust_along_body=True),
+                     4.7, shade="sequencer.tippedOver")
 
 
 #: Start of ``callisto-standing``: feet this far above the ground, descending at this speed (m, m/s).
@@ -282,21 +271,14 @@ def standing_start_height(clearance: float = STANDING_CLEARANCE) -> float:
 
 
 def _standing() -> Scenario:
-    return Scenario(
-        name="callisto-standing",
-        description="Callisto with its legs deployed and latched from the start, upright, feet 1 cm above the "
-                    "ground at 0.2 m/s, engine cut at the first foot contact: it settles on its legs within a "
-                    "second (the rest state: foot forces = weight, static penetrations)",
-        build=lambda: CallistoTouchdown(h0=standing_start_height(), v0=(0.0, 0.0, -STANDING_DESCENT),
-                                        angles0=(0.0, 0.0, 0.0), legs_deployed=True),
-        t_end=2.0,
-        dt_out=0.01,
-        plots=_plots(),
-        shade="sequencer.touchdown",
-        rtol=SOLVER_TOL[0],
-        atol=SOLVER_TOL[1],
-        ic_horizon=IC_HORIZON,
-    )
+    return _scenario("callisto-standing",
+                     f"Callisto with its legs deployed and latched from the start, upright, feet "
+                     f"{STANDING_CLEARANCE * 100:g} cm above the ground at {STANDING_DESCENT:g} m/s, engine cut at "
+                     f"the first foot contact: it settles on its legs within a second (the rest state: foot forces "
+                     f"= weight, static penetrations)",
+                     lambda: CallistoTouchdown(h0=standing_start_height(), v0=(0.0, 0.0, -STANDING_DESCENT),
+                                               angles0=(0.0, 0.0, 0.0), legs_deployed=True),
+                     2.0)
 
 
 SCENARIOS = {

@@ -239,14 +239,9 @@ def _cmd_run(args, reg: Registry) -> int:
 
 def _report_validity(res):
     """One ``vlvl: warning:`` line per component that left its declared validity range."""
-    by = {}
-    for v in res.metadata.get("validity", []):
-        by.setdefault((v["component"], v["message"]), []).append(v)
-    for (comp, msg), vs in by.items():
-        w = max(vs, key=lambda v: abs(v["worst"]))
-        sys.stderr.write(f"vlvl: warning: {comp} outside its validity from t = {min(v['t_first'] for v in vs):.4g} s: "
-                         f"{msg or 'declared range'} ({w['name']} reaches {w['worst']:.4g} at t = {w['t_worst']:.4g} s; "
-                         f"res.metadata['validity'])\n")
+    from ..core.simulator import validity_summary
+    for text in validity_summary(res.metadata.get("validity", [])):
+        sys.stderr.write(f"vlvl: warning: {text}\n")
 
 
 def _cmd_info(args, reg: Registry) -> int:

@@ -298,7 +298,7 @@ class InputSet:
                 continue
             if len(sig.steps(self.t0, self.t1)) or np.any(np.diff(sig.tt) <= 0):
                 continue
-            if sum(1 for x in sig.tt if self.t0 < x < self.t1) <= DENSE_TABLE:
+            if np.count_nonzero((sig.tt > self.t0) & (sig.tt < self.t1)) <= DENSE_TABLE:
                 continue
             if blocked & set(range(ia, ia + DEGREE + 1)):
                 continue

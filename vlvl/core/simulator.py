@@ -225,6 +225,21 @@ class _Progress:
             sys.stderr.flush()
 
 
+def validity_summary(found) -> list:
+    """One line per (component, message) of ``res.metadata["validity"]`` entries: the first time out of
+    range and the worst value (used by the ValidityWarning and by ``vlvl run``)."""
+    groups = {}
+    for f in found:
+        groups.setdefault((f["component"], f["message"]), []).append(f)
+    out = []
+    for (comp, msg), fs in groups.items():
+        w = max(fs, key=lambda f: abs(f["worst"]))
+        out.append(f"{comp} outside its validity from t = {min(f['t_first'] for f in fs):.6g} s "
+                   f"({msg or 'declared range'}; {w['name']} reaches {w['worst']:.4g} at t = {w['t_worst']:.6g} s, "
+                   f"range [{w['lo']}, {w['hi']}])")
+    return out
+
+
 class Simulation:
     """One run of a compiled model. Holds all numeric state; the model stays immutable."""
 
@@ -525,15 +540,8 @@ class Simulation:
         res.metadata["validity"] = found
         if found:
             import warnings
-            seen = {}
-            for f in found:
-                seen.setdefault((f["component"], f["message"]), []).append(f)
-            for (comp, msg), fs in seen.items():
-                w = max(fs, key=lambda f: abs(f["worst"]))
-                warnings.warn(ValidityWarning(
-                    f"{self.m.name}: {comp} outside its validity from t = {min(f['t_first'] for f in fs):.6g} s "
-                    f"({msg or 'declared range'}; {w['name']} reaches {w['worst']:.4g} at t = {w['t_worst']:.6g} s, "
-                    f"range [{w['lo']}, {w['hi']}])"), stacklevel=4)
+            for text in validity_summary(found):
+                warnings.warn(ValidityWarning(f"{self.m.name}: {text}"), stacklevel=4)
 
     # ------------------------------------------------------------------ stages
     def _setup_grids(self):

@@ -126,6 +126,30 @@ class Missing(vl.Component):
 
 vl.compile(Missing())
 ''', False),
+    ("StructuralError", "a closed kinematic loop whose links cannot meet", '''
+from vlvl.multibody import BodyBox, FixedTranslation, Revolute, World
+
+class FourBar(vl.Component):
+    """Crank 0.2 m, coupler 0.6 m, rocker 0.5 m: the pivot 2 m away is out of reach."""
+
+    def __init__(self, **kw):
+        super().__init__(**kw)
+        self.world = World()
+        self.ground = FixedTranslation(r=[2.0, 0.0, 0.0])
+        links = [BodyBox(r=[length, 0.0, 0.0], width=0.02) for length in (0.2, 0.6, 0.5)]
+        joints = [Revolute(n=[0, 0, 1], phi=vl.Start(1.0, fixed=True))] + [Revolute(n=[0, 0, 1]) for _ in range(3)]
+        for k, (j, b) in enumerate(zip(joints, links + [None])):
+            setattr(self, f"j{k + 1}", j)
+            if b is not None:
+                setattr(self, f"link{k + 1}", b)
+        self.connect(self.world.frame_b, self.j1.frame_a, self.ground.frame_a)
+        for j, b, nxt in zip(joints, links, joints[1:]):
+            self.connect(j.frame_b, b.frame_a)
+            self.connect(b.frame_b, nxt.frame_a)
+        self.connect(self.j4.frame_b, self.ground.frame_b)
+
+vl.compile(FourBar())
+''', False),
     ("InitializationError", "fixed start values that contradict an equation", '''
 class Circle(vl.Component):
     x = vl.Variable(1.0, fixed=True)

@@ -94,6 +94,9 @@ def eliminate_aliases(flat, keep_names: set, known: set | None = None) -> AliasR
         bind_cands = []
         changed = False
         for eq in flat.equations:
+            if eq.origin == "loop":
+                keep_eqs.append(eq)      # loop constraints are kept as written (core.loops)
+                continue
             names = frozenset(x.name() for x in ca.symvar(eq.res))
             if getattr(eq, "_not_alias", None) == names:
                 keep_eqs.append(eq)      # unchanged since it was last found not to be an alias

@@ -302,6 +302,28 @@ class Component:
         """Add an equation that holds at the initial time only (Modelica ``initial equation``)."""
         self._require_ctx().add_eq(self, lhs, rhs, description, initial=True)
 
+    def define_potentials(self, port, values: dict):
+        """Write ``port.<field> = value`` for each entry of ``values`` and declare this component the
+        one that computes those potentials of ``port`` (MSL ``Connections.root`` / ``branch``).
+
+        Used for connectors whose potentials one component defines and connections only equate (a
+        multibody frame's pose and motion, written by the world, a joint, a fixed translation). Two
+        such definitions in one connection set mean a closed loop: the compiler cuts it (see
+        :mod:`vlvl.core.loops`) instead of writing the potentials twice.
+        """
+        self._require_ctx().add_definition(self, port, values)
+
+    def coordinate(self, q, qd, qdd=None, dependent: bool = False, prefer_state: bool = False):
+        """Declare the generalized coordinate ``q`` (a scalar variable) with its rate ``qd`` and,
+        optionally, its acceleration ``qdd``: writes ``qd = der(q)`` and ``qdd = der(qd)``.
+
+        In a closed kinematic loop the compiler may make the coordinate *dependent* (the two
+        equations are then dropped and the loop's constraints determine ``q``, ``qd``, ``qdd``);
+        ``dependent=True`` asks for that (a user hint, the equations are not written), and
+        ``prefer_state=True`` (a driven joint) keeps it independent where the loop allows.
+        """
+        self._require_ctx().add_coordinate(self, q, qd, qdd, dependent, prefer_state)
+
     def assert_(self, condition, message: str):
         """Require ``condition`` (an expression of parameters) for every run: Modelica's ``assert``.
 

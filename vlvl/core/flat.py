@@ -141,6 +141,7 @@ class FlatDAE:
     bound_parameters: dict = field(default_factory=dict)  # path -> expression of free parameters
     assertions: list[FlatAssert] = field(default_factory=list)  # parameter conditions (Modelica assert)
     validity: list = field(default_factory=list)                # FlatValidity: ranges checked after a run
+    loops: list = field(default_factory=list)                   # kinematic loops cut automatically (core.loops)
 
     def var(self, name: str) -> FlatVar:
         for v in self.variables:

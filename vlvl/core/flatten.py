@@ -21,6 +21,7 @@ from .component import Component
 from .connectors import Bus, BusSignal, Connector, SignalConnector, SignalElement
 from .declarations import Binding, Parameter, Ref, Start, Variable, element_names
 from .errors import ConnectError, ModelDefinitionError, ParameterError, VlvlError
+from .loops import Coordinate, find_loop_cuts
 from .flat import DiscreteEq, FlatAssert, FlatDAE, FlatValidity, FlatEq, FlatParam, FlatVar, WhenClause
 
 _COMPARISONS = (ca.OP_EQ, ca.OP_NE, ca.OP_LT, ca.OP_LE, ca.OP_AND, ca.OP_OR, ca.OP_NOT)
@@ -187,6 +188,8 @@ class FlattenContext:
         self.t = flat.t
         self.varmap = varmap
         self.params = params
+        self.definitions = []    # (component, port, {field: expression}): who computes overdetermined potentials
+        self.coordinates = []    # loops.Coordinate: generalized coordinates of joints
 
     def _der_sym(self, s: ca.SX) -> ca.SX:
         name = s.name()
@@ -273,6 +276,24 @@ class FlattenContext:
                 self.flat.discrete_equations.append(DiscreteEq(left.name(), right, path, description))
             else:
                 self.flat.equations.append(FlatEq(left - right, path, description))
+
+    def add_definition(self, comp, port, values: dict):
+        for fname, val in values.items():
+            self.add_eq(comp, getattr(port, fname), val, f"{port.name}.{fname} (definition)")
+        self.definitions.append((comp, port, dict(values)))
+
+    def add_coordinate(self, comp, q, qd, qdd, dependent, prefer_state):
+        q, qd = to_sx(q), to_sx(qd)
+        qdd = None if qdd is None else to_sx(qdd)
+        if q.numel() != 1 or not q.is_symbolic() or q.name() not in self.varmap:
+            raise ModelDefinitionError(f"{comp._path_or_class()}: coordinate() needs a scalar variable, got {q}")
+        i0 = len(self.flat.equations)
+        if not dependent:
+            self.add_eq(comp, qd, self.der(q), "coordinate rate")
+            if qdd is not None:
+                self.add_eq(comp, qdd, self.der(qd), "coordinate acceleration")
+        self.coordinates.append(Coordinate(comp, q, qd, qdd, bool(dependent), bool(prefer_state),
+                                           (i0, len(self.flat.equations))))
 
     def add_assert(self, comp, condition, message):
         cond = to_sx(condition)
@@ -490,7 +511,8 @@ def flatten(root: Component) -> FlatDAE:
                 _user_code(c, "equations()", c.equations)
             finally:
                 c.__dict__["_ctx"] = None
-        _connection_equations(root, comps, groups, objs, bus_values, flat, syms)
+        cuts = find_loop_cuts(ctx, flat, groups, objs, syms, varmap, comps)
+        _connection_equations(root, comps, groups, objs, bus_values, flat, syms, cuts)
     finally:
         for c in comps:
             c.__dict__["_syms"] = None
@@ -509,11 +531,25 @@ def _value(conn, syms, key=None):
     return d[conn.name if key is None else f"{conn.name}.{key}"]
 
 
-def _connection_equations(root, comps, groups, objs, bus_values, flat, syms):
+def _connection_equations(root, comps, groups, objs, bus_values, flat, syms, cuts=()):
     in_set = set()
-    for group in groups:
+    detached = {c.element: c for c in cuts}
+    for cut in cuts:
+        # the detached port meets only the cut: its flows balance the cut's reaction on its side
+        c, inside = cut.port_a, cut.element[2]
+        in_set.add((id(c), inside))
+        for fname, fdecl in type(c).fields().items():
+            if fdecl.is_flow:
+                v = to_sx(_value(c, syms, fname))
+                total = to_sx((v if inside else -v) + cut.flows_a[fname])
+                for k in range(total.numel()):
+                    flat.equations.append(FlatEq(total[k], cut.name, f"sum of flows {fname} at the cut "
+                                                 f"{c.path}", "connect"))
+    for gi, group in enumerate(groups):
         members = []   # (connector, inside) for conn elements
         for el in group:
+            if el in detached:
+                continue
             if el[0] == "conn":
                 for c in objs[el]:
                     members.append((c, el[2]))
@@ -531,6 +567,9 @@ def _connection_equations(root, comps, groups, objs, bus_values, flat, syms):
                 vals = [(_value(c, syms, fname), inside) for c, inside in members]
                 if fdecl.is_flow:
                     total = sum(v if inside else -v for v, inside in vals)
+                    for cut in cuts:
+                        if cut.group == gi:
+                            total = total + cut.flows_b[fname]
                     total = to_sx(total)
                     for k in range(total.numel()):
                         flat.equations.append(FlatEq(total[k], where, f"sum of flows {fname} in "

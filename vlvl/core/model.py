@@ -20,6 +20,7 @@ import numpy as np
 
 from .declarations import check_bounds, numeric_array
 from .errors import ArgumentError, ModelDefinitionError, ParameterError, check_writable
+from .loops import summary_lines as loop_summary_lines
 
 VariableInfo = namedtuple("VariableInfo", "name kind unit description")
 
@@ -635,6 +636,7 @@ class Model:
                  f"  parameters: {len(self.layout.p_names)} tunable",
                  f"  inputs ({len(self.layout.inputs)}): " + ", ".join(self.inputs()),
                  f"  outputs ({len(self.flat.outputs)}): " + ", ".join(self.flat.outputs[:30])]
+        lines += loop_summary_lines(getattr(self.flat, "loops", []))
         if self._timings:
             lines.append(f"  compile time: {self._timings.get('total', 0.0):.3f} s")
         if self._warnings:

@@ -61,6 +61,12 @@ class Frame(Connector):
     f = Flow(unit="N", shape=(3,), description="Cut force resolved in connector frame")
     t = Flow(unit="N.m", shape=(3,), description="Cut torque resolved in connector frame")
 
+    @classmethod
+    def loop_closure(cls):
+        """How a closed loop through frames is cut (:class:`~vlvl.multibody.loops.FrameLoopClosure`)."""
+        from .loops import FRAME_LOOP_CLOSURE
+        return FRAME_LOOP_CLOSURE
+
 
 class Frame_a(Frame):  # noqa: N801 - MSL name
     """Frame ``a`` of a two-frame component (same connector type as :class:`Frame`)."""
@@ -211,18 +217,17 @@ KIN_FIELDS = ("r_0", "R", "v_0", "w", "a_0", "z")
 
 
 def set_kinematics(comp, frame, kin):
-    """Write ``frame``'s six kinematic potentials from ``kin`` (dict or :class:`Kin`)."""
-    for k in KIN_FIELDS:
-        val = kin[k] if isinstance(kin, dict) else getattr(kin, k)
-        comp.eq(getattr(frame, k), val)
+    """Write ``frame``'s six kinematic potentials from ``kin`` (dict or :class:`Kin`) and declare
+    ``comp`` their definer (a branch of the kinematic tree; a second definer in the same connection
+    set closes a loop, which the compiler cuts: :mod:`vlvl.core.loops`)."""
+    comp.define_potentials(frame, {k: (kin[k] if isinstance(kin, dict) else getattr(kin, k)) for k in KIN_FIELDS})
 
 
 def fixed_kinematics(comp, frame, r_0=(0.0, 0.0, 0.0), R=None):
-    """A frame at rest: position ``r_0``, orientation ``R`` (identity by default)."""
-    comp.eq(frame.r_0, vec(r_0))
-    comp.eq(frame.R, ca.SX.eye(3) if R is None else R)
-    for k in ("v_0", "w", "a_0", "z"):
-        comp.eq(getattr(frame, k), ca.SX.zeros(3))
+    """A frame at rest: position ``r_0``, orientation ``R`` (identity by default); a root of the tree."""
+    Z = ca.SX.zeros(3)
+    comp.define_potentials(frame, {"r_0": vec(r_0), "R": ca.SX.eye(3) if R is None else R,
+                                   "v_0": Z, "w": Z, "a_0": Z, "z": Z})
 
 
 def transmit_forces(comp, frame_a, frame_b, p, R_rel):

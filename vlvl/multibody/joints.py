@@ -14,7 +14,7 @@ from ..core import Component, Parameter, Port, Start, Variable
 from ..mechanics import rotational as rot
 from ..mechanics import translational as tra
 from .frames import (Frame_a, Frame_b, Kin, axes_rotations, ddt, kinematics_of, planar_rotation, propagate,
-                     quaternion_kinematics, set_kinematics, to_Q_numeric, transmit_forces, vex)
+                     quaternion_kinematics, set_kinematics, to_Q_numeric, transmit_forces)
 
 ZERO3 = [0.0, 0.0, 0.0]
 
@@ -41,7 +41,9 @@ class Revolute(Component):
         The coordinate is determined by a loop-closing element (UniversalSpherical, CutJoint) or an
         assembly's analytic solution: ``w = der(phi)``, ``a = der(w)`` are then not written here
         (the loop element writes the position, velocity and acceleration constraints instead), so
-        the coordinate is no state and the loop stays an index-1 DAE.
+        the coordinate is no state and the loop stays an index-1 DAE. Optional: in a loop without a
+        hand-placed cut the compiler chooses the dependent coordinates itself (:mod:`vlvl.core.loops`)
+        and takes this mark as a hint.
     Variables
     ---------
     phi : rad
@@ -70,9 +72,7 @@ class Revolute(Component):
         n = _unit(self.n)
         R_rel = planar_rotation(n, self.phi)
         Z = ca.SX.zeros(3)
-        if not self.dependent:
-            self.eq(self.w, self.der(self.phi))
-            self.eq(self.a, self.der(self.w))
+        self.coordinate(self.phi, self.w, self.a, dependent=self.dependent, prefer_state=self.useAxisFlange)
         set_kinematics(self, self.frame_b, propagate(self.frame_a, Z, Z, Z, R_rel, n * self.w, n * self.a))
         transmit_forces(self, self.frame_a, self.frame_b, Z, R_rel)
         self.eq(self.tau, -ca.dot(n, self.frame_b.t))
@@ -130,9 +130,7 @@ class Prismatic(Component):
         n = _unit(self.n)
         I3 = ca.SX.eye(3)
         Z = ca.SX.zeros(3)
-        if not self.dependent:
-            self.eq(self.v, self.der(self.s))
-            self.eq(self.a, self.der(self.v))
+        self.coordinate(self.s, self.v, self.a, dependent=self.dependent, prefer_state=self.useAxisFlange)
         p = n * (self.s + self.s_offset)
         set_kinematics(self, self.frame_b, propagate(self.frame_a, p, n * self.v, n * self.a, I3, Z, Z))
         transmit_forces(self, self.frame_a, self.frame_b, p, I3)
@@ -177,10 +175,8 @@ class Universal(Component):
     def equations(self):
         na, nb = _unit(self.n_a), _unit(self.n_b)
         Z = ca.SX.zeros(3)
-        self.eq(self.w_a, self.der(self.phi_a))
-        self.eq(self.w_b, self.der(self.phi_b))
-        self.eq(self.a_a, self.der(self.w_a))
-        self.eq(self.a_b, self.der(self.w_b))
+        self.coordinate(self.phi_a, self.w_a, self.a_a)
+        self.coordinate(self.phi_b, self.w_b, self.a_b)
         Ra = planar_rotation(na, self.phi_a)
         Rb = planar_rotation(nb, self.phi_b)
         mid = Kin.of(propagate(self.frame_a, Z, Z, Z, Ra, na * self.w_a, na * self.a_a))
@@ -774,15 +770,18 @@ class JointSSP(Component):
 
 
 class CutJoint(Component):
-    """General loop-closing cut: frame_b coincides with frame_a (six constraints), or with
+    """Loop-closing cut placed by hand: frame_b coincides with frame_a (six constraints), or with
     ``orientation=False`` only their origins coincide (a spherical cut, three constraints).
 
-    Writes the position constraints (``r_b - r_a = 0`` and, with ``orientation``, the skew part of
-    ``R_b R_a'``), their exact first and second time derivatives, and transmits the constraint force
-    ``f_c`` (and torque ``t_c``), resolved in frame_a. As many joint coordinates of the loop as there
-    are constraints must be marked ``dependent=True``; the loop is then an index-1 DAE with the
-    constraints holding exactly. A planar loop has only three independent constraints of the six:
-    use a spherical cut, a rod or an analytic assembly (:class:`JointRRP`) there.
+    The compiler cuts closed loops itself (:mod:`vlvl.core.loops`: spanning tree, rank-selected
+    constraints, dependent coordinates); a CutJoint is the manual alternative, e.g. to choose where a
+    loop is cut. Writes the position constraints (the relative position resolved in frame_a and, with
+    ``orientation``, the skew part of ``R_b R_a'``; :mod:`vlvl.multibody.loops`), their exact first and
+    second time derivatives, and transmits the constraint force ``f_c`` (and torque ``t_c``), resolved
+    in frame_a. As many joint coordinates of the loop as there are constraints must be marked
+    ``dependent=True``; the loop is then an index-1 DAE with the constraints holding exactly. A planar
+    loop has only three independent constraints of the six: use a spherical cut, a rod, an analytic
+    assembly (:class:`JointRRP`) or the automatic cut there.
 
     Ports
     -----
@@ -806,17 +805,19 @@ class CutJoint(Component):
     t_c = Variable(unit="N.m", shape=(3,), description="Constraint torque resolved in frame_a")
 
     def equations(self):
+        from .loops import FRAME_LOOP_CLOSURE
         fa, fb = self.frame_a, self.frame_b
-        R_rel = fb.R @ fa.R.T
-        _constraint_levels(self, fb.r_0 - fa.r_0, (fa, fb), "cut position")
-        if self.orientation:
-            _constraint_levels(self, vex(R_rel), (fa, fb), "cut orientation")
-        else:
-            self.eq(self.t_c, ca.SX.zeros(3))
-        self.eq(fa.f, self.f_c)
-        self.eq(fa.t, self.t_c)
-        self.eq(fb.f, -(R_rel @ self.f_c))
-        self.eq(fb.t, -(R_rel @ self.t_c))
+        fields = ("r_0", "R", "v_0", "w", "a_0", "z")
+        a = {f: getattr(fa, f) for f in fields}
+        b = {f: getattr(fb, f) for f in fields}
+        active = range(6) if self.orientation else range(3)
+        eqs, flows_a, flows_b = FRAME_LOOP_CLOSURE.equations(a, b, list(active), {"f_c": self.f_c, "t_c": self.t_c})
+        for res, desc, _ in eqs:
+            self.eq(res, 0.0, desc)
+        self.eq(fa.f, flows_a["f"])
+        self.eq(fa.t, flows_a["t"])
+        self.eq(fb.f, flows_b["f"])
+        self.eq(fb.t, flows_b["t"])
 
 
 def _FixedTranslation(**kw):  # noqa: N802 - local import to avoid a cycle parts -> joints

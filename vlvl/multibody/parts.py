@@ -215,12 +215,9 @@ class Body(Component):
             self.eq(self.a_0, self.der(self.v_0))
             R = quaternion_kinematics(self, Q, self.w_a, self.quaternions)
             self.eq(self.z_a, self.der(self.w_a))
-            self.eq(fa.r_0, self.r_0)
-            self.eq(fa.v_0, self.v_0)
-            self.eq(fa.a_0, self.a_0)
-            self.eq(fa.R, R)
-            self.eq(fa.w, self.w_a)
-            self.eq(fa.z, self.z_a)
+            # a free body is a root of the kinematic tree: it defines frame_a's motion
+            set_kinematics(self, fa, {"r_0": self.r_0, "R": R, "v_0": self.v_0, "w": self.w_a,
+                                      "a_0": self.a_0, "z": self.z_a})
         else:
             self.eq(self.r_0, fa.r_0)
             self.eq(self.v_0, fa.v_0)

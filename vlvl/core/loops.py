@@ -21,9 +21,10 @@ before the connection equations. It
    start and at perturbed configurations, so that only structural redundancy counts: a planar loop keeps
    three of the six rows, the others get a zero reaction);
 4. closes the loop at the start (damped least squares from the start guesses, then Newton) and chooses as
-   many dependent coordinates as there are active rows, by a column-pivoted QR of the closed
-   configuration's Jacobian: coordinates with fixed starts and driven joints are kept independent where
-   the rank allows, user marks (``dependent=True``) are honoured; a dependent coordinate loses its
+   many dependent coordinates as there are active rows, greedily over the closed configuration's
+   Jacobian columns in order of preference (a matroid greedy: each choice must raise the rank): user
+   marks (``dependent=True``) first, then free coordinates far from the roots before near ones, then
+   driven joints, coordinates with fixed starts last (they stay independent); a dependent coordinate loses its
    derivative equations (it is an algebraic unknown fixed by the cut's position, velocity and acceleration
    constraints, so the loop stays an index-1 DAE);
 5. writes the cut's constraint equations and its reaction unknowns (component ``loopCut<k>``) and hands
@@ -177,12 +178,16 @@ def find_loop_cuts(ctx, flat, groups, objs, syms, varmap, comps) -> list[LoopCut
 
     # spanning tree, breadth first from the roots
     kept, cuts_idx, reached = {}, [], set()
+    level = {}                       # definer path -> depth in the tree (breadth-first level)
     remaining = [i for i in range(len(defs)) if dnode[i] is not None]
+    depth = 0
     while remaining:
         avail = [i for i in remaining if deps[i] <= reached]
         if not avail:
             break
+        depth += 1
         for i in avail:
+            level.setdefault(defs[i].comp.path, depth)
             if dnode[i] in kept:
                 cuts_idx.append(i)
             else:
@@ -377,27 +382,42 @@ def find_loop_cuts(ctx, flat, groups, objs, syms, varmap, comps) -> list[LoopCut
             break
     q = best[1]
 
-    # dependent coordinates: column-pivoted QR of the closed configuration's Jacobian
+    # dependent coordinates, from the closed configuration's Jacobian
     _, J, _ = ev(q)
     Ja = J[active] * w_act[:, None]
-    # preference for staying independent: fixed starts (the user's initial state) first, then driven
-    # joints; user marks force dependence
-    weights = np.ones(len(qnames))
-    for j, n in enumerate(qnames):
-        if qco[j].prefer_state:
-            weights[j] = 1e-3
-        if fixed_start(n) or fixed_start(qco[j].qd[0].name() if qco[j].qd.numel() else ""):
-            weights[j] = 1e-6
-        if j not in free:
-            weights[j] = 0.0
-        if qco[j].dependent:
-            weights[j] = 1e6
-    if rank:
-        _, _, cpiv = scipy.linalg.qr(Ja * weights[None, :], pivoting=True, mode="economic")
-        dep = sorted(int(j) for j in cpiv[:rank])
-    else:
+    # preference (matroid greedy over the Jacobian's columns): user marks are dependent first; then
+    # free coordinates far from the roots before near ones (a crank next to the ground stays the
+    # state, the coupler and rocker follow it); driven joints and coordinates with fixed starts (the
+    # user's initial state) stay independent where the rank allows
+    norms = np.linalg.norm(Ja, axis=0)
+    Jn = Ja / np.where(norms > 0, norms, 1.0)[None, :]
+
+    def preference(j):
+        co = qco[j]
+        if co.dependent:
+            tier = 3
+        elif fixed_start(qnames[j]) or fixed_start(co.qd[0].name() if co.qd.numel() else ""):
+            tier = 0
+        elif co.prefer_state:
+            tier = 1
+        else:
+            tier = 2
+        return (tier, level.get(co.comp.path, 0), norms[j])
+
+    order = sorted((j for j in range(len(qnames)) if j in free and norms[j] > 0), key=preference, reverse=True)
+    dep = []
+    for tol in (1e-3, 1e-8):
         dep = []
-    if rank and (set(forced) - set(dep) or np.linalg.cond(Ja[:, dep]) > 1e10):
+        for j in order:
+            if len(dep) == rank:
+                break
+            sv = np.linalg.svd(Jn[:, dep + [j]], compute_uv=False)
+            if sv[-1] > tol * sv[0]:
+                dep.append(j)
+        if len(dep) == rank:
+            break
+    dep = sorted(dep)
+    if rank and (len(dep) < rank or set(forced) - set(dep) or np.linalg.cond(Ja[:, dep]) > 1e10):
         raise StructuralError(
             f"kinematic loop ({where}): no set of {rank} coordinates among {', '.join(qnames)} determines the "
             f"loop at the start (its constraint Jacobian is singular there"

@@ -886,8 +886,15 @@ class Simulation:
         p0, p1 = G[:, :-1], G[:, 1:]
         m0, m1 = GD[:, :-1] * h, GD[:, 1:] * h
         same = (np.sign(p0) == np.sign(p1)) & (p0 != 0) & act & ~sure
+        # On [0, 1] the Hermite cubic is p0 H00 + p1 H01 + m0 H10 + m1 H11 with H00 + H01 = 1,
+        # H00, H01 >= 0 and |H10|, |H11| <= 4/27: with p0, p1 of one sign it cannot reach zero
+        # unless min(|p0|, |p1|) <= 4/27 (|m0| + |m1|). Only those intervals get the root test.
+        with np.errstate(invalid="ignore", over="ignore"):
+            near = same & (np.minimum(np.abs(p0), np.abs(p1)) <= (4.0 / 27.0) * (np.abs(m0) + np.abs(m1)))
         suspect = np.zeros_like(same)
-        if same.any():
+        idx = np.nonzero(near)
+        if idx[0].size:
+            p0, p1, m0, m1 = p0[idx], p1[idx], m0[idx], m1[idx]
             a = 6 * p0 + 3 * m0 - 6 * p1 + 3 * m1       # derivative of the Hermite cubic: a s^2 + b s + c
             b = -6 * p0 - 4 * m0 + 6 * p1 - 2 * m1
             c = m0
@@ -895,12 +902,14 @@ class Simulation:
                 disc = np.sqrt(np.maximum(b * b - 4 * a * c, 0.0))
                 q = -0.5 * (b + np.where(b >= 0, 1.0, -1.0) * disc)      # stable quadratic formula
                 roots = [q / a, c / q]
+            dip = np.zeros(p0.shape, dtype=bool)
             for sr in roots:
-                ok = same & np.isfinite(sr) & (sr > 0) & (sr < 1)
+                ok = np.isfinite(sr) & (sr > 0) & (sr < 1)
                 sr = np.where(ok, sr, 0.5)
                 val = (2 * sr**3 - 3 * sr**2 + 1) * p0 + (sr**3 - 2 * sr**2 + sr) * m0 + \
                       (-2 * sr**3 + 3 * sr**2) * p1 + (sr**3 - sr**2) * m1
-                suspect |= ok & (np.sign(val) != np.sign(p0)) & (np.abs(val) > eps)
+                dip |= ok & (np.sign(val) != np.sign(p0)) & (np.abs(val) > eps)
+            suspect[idx] = dip
         return sure, suspect, S
 
     def _indicators(self, Wk, d, tk):

@@ -182,3 +182,38 @@ def test_concurrent_processes_share_one_library(cache):
         assert p.returncode == 0, err
     assert len(list(cache.glob("dae-*.so"))) == 1
     assert not [p for p in cache.iterdir() if p.name.startswith(".build-")]
+
+
+@needs_cc
+def test_evaluation_only_library_has_the_function_alone(cache):
+    x = ca.SX.sym("x", 3)
+    f = ca.Function("rec", [x], [ca.vertcat(ca.sin(x[0]) * x[1], x[2] ** 2)])
+    src = codegen.generate_source(f, evaluation_only=True)
+    assert "jac_rec" not in src and "fwd1_rec" not in src and "adj1_rec" not in src
+    ext = codegen.compiled(f, evaluation_only=True)
+    assert ext.class_name() == "External"
+    v = [0.3, -1.2, 2.5]
+    assert np.allclose(np.asarray(ext(v)).ravel(), np.asarray(f(v)).ravel(), rtol=0, atol=1e-15)
+
+
+@needs_cc
+@pytest.mark.parametrize("mode", ["wait", True])
+def test_model_codegen_compiles_dae_and_reconstruction(cache, mode):
+    """codegen="wait" and background codegen: the DAE and the reconstruction of the explicitly
+    solved unknowns run as compiled libraries and reproduce the VM run (mass-spring-damper,
+    closed form within 1e-6)."""
+    import vlvl as vl
+    from tests.core.models import MassSpringDamper, msd_solution
+
+    plain = vl.compile(MassSpringDamper())
+    cg = vl.compile(MassSpringDamper(), codegen=mode)
+    ref = plain.simulate(t_end=2.0, dt_out=0.01)
+    cg.simulate(t_end=0.1, dt_out=0.01)          # background mode: the VM runs while gcc builds
+    assert cg.refresh_codegen(wait=True) == 0
+    infos = [v for k, v in cg._integrators.items() if isinstance(k, tuple) and k[0] == "partition"]
+    assert infos and all(i["reconstruct"].class_name() == "External" for i in infos if i["elim"])
+    assert any(i["elim"] for i in infos)
+    res = cg.simulate(t_end=2.0, dt_out=0.01)
+    for name in ("mass.s", "spring.f", "damper.f", "mass.a"):
+        assert np.allclose(res[name], ref[name], rtol=1e-9, atol=1e-12), name
+    assert np.max(np.abs(res["mass.s"] - msd_solution(res.t))) < 1e-6

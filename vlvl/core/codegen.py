@@ -199,7 +199,8 @@ def _derivatives(fn: ca.Function) -> list[ca.Function]:
     return out
 
 
-def generate_source(fn: ca.Function, *, integrator_factories: bool = True, derivatives: bool = True) -> str:
+def generate_source(fn: ca.Function, *, integrator_factories: bool = True, derivatives: bool = True,
+                    evaluation_only: bool = False) -> str:
     """C source of ``fn``, its derivatives and (optionally) the IDAS factory functions.
 
     Parameters
@@ -212,6 +213,9 @@ def generate_source(fn: ca.Function, *, integrator_factories: bool = True, deriv
         (ode, alg, ...)``.
     derivatives : bool, optional
         Also emit ``jac_``/``fwd1_``/``adj1_`` (external derivatives).
+    evaluation_only : bool, optional
+        Emit ``fn`` alone (a function only evaluated numerically, never differentiated
+        or handed to an integrator).
 
     Returns
     -------
@@ -220,6 +224,8 @@ def generate_source(fn: ca.Function, *, integrator_factories: bool = True, deriv
     """
     cg = ca.CodeGenerator(_CG_NAME, {"with_header": False})
     cg.add(fn)
+    if evaluation_only:
+        return cg.dump()
     if derivatives or not (integrator_factories and _is_dae_scheme(fn)):
         for d in _derivatives(fn):
             cg.add(d)
@@ -289,7 +295,7 @@ def _target(fn, source, cmd, directory):
 
 
 def compiled(fn: ca.Function, *, cache_dir: str | os.PathLike | None = None,
-             derivatives: bool = True) -> ca.Function:
+             derivatives: bool = True, evaluation_only: bool = False) -> ca.Function:
     """Native-code version of a CasADi function, including its derivatives.
 
     The C code of ``fn`` together with ``jac_<name>``, ``fwd1_<name>`` and
@@ -338,11 +344,12 @@ def compiled(fn: ca.Function, *, cache_dir: str | os.PathLike | None = None,
     cmd = [*cmd0, *_opt_flags(), *SHARED_FLAGS]
     directory = Path(cache_dir).expanduser() if cache_dir is not None else default_cache_dir()
 
-    use_factories = _is_dae_scheme(fn)
-    with_deriv = derivatives or not use_factories
+    use_factories = _is_dae_scheme(fn) and not evaluation_only
+    with_deriv = (derivatives or not use_factories) and not evaluation_only
     while True:
         try:
-            source = generate_source(fn, integrator_factories=use_factories, derivatives=with_deriv)
+            source = generate_source(fn, integrator_factories=use_factories, derivatives=with_deriv,
+                                     evaluation_only=evaluation_only)
         except Exception as exc:  # noqa: BLE001 - any CasADi failure means: no codegen
             return _fallback(fn, f"C code generation failed ({exc})")
         target = _target(fn, source, cmd, directory)
@@ -385,8 +392,9 @@ class BackgroundBuild:
     lands in the cache for the next process.
     """
 
-    def __init__(self, fn, source, cmd, target, derivatives):
+    def __init__(self, fn, source, cmd, target, derivatives, evaluation_only=False):
         self.fn, self.target, self.derivatives = fn, target, derivatives
+        self.evaluation_only = evaluation_only
         self.result = None
         target.parent.mkdir(parents=True, exist_ok=True)
         self.tmpdir = tempfile.mkdtemp(prefix=".build-", dir=target.parent)
@@ -417,7 +425,8 @@ class BackgroundBuild:
                                     + " | ".join(msg) + ")")
         else:
             # the library is in the cache now: load and check it as for a synchronous build
-            self.result = compiled(self.fn, cache_dir=self.target.parent, derivatives=self.derivatives)
+            self.result = compiled(self.fn, cache_dir=self.target.parent, derivatives=self.derivatives,
+                                   evaluation_only=self.evaluation_only)
         return self.result
 
     def poll(self):
@@ -455,7 +464,7 @@ atexit.register(_wait_pending)
 
 
 def compile_in_background(fn: ca.Function, *, cache_dir: str | os.PathLike | None = None,
-                          derivatives: bool = False):
+                          derivatives: bool = False, evaluation_only: bool = False):
     """Compiled ``fn`` if its library is cached, else a :class:`BackgroundBuild` already running.
 
     Returns
@@ -468,19 +477,21 @@ def compile_in_background(fn: ca.Function, *, cache_dir: str | os.PathLike | Non
         return fn
     cmd0 = find_compiler()
     if cmd0 is None:
-        return compiled(fn, cache_dir=cache_dir, derivatives=derivatives)    # warns and falls back
+        return compiled(fn, cache_dir=cache_dir, derivatives=derivatives,    # warns and falls back
+                        evaluation_only=evaluation_only)
     cmd = [*cmd0, *_opt_flags(), *SHARED_FLAGS]
     directory = Path(cache_dir).expanduser() if cache_dir is not None else default_cache_dir()
-    use_factories = _is_dae_scheme(fn)
+    use_factories = _is_dae_scheme(fn) and not evaluation_only
     try:
         source = generate_source(fn, integrator_factories=use_factories,
-                                 derivatives=derivatives or not use_factories)
+                                 derivatives=(derivatives or not use_factories) and not evaluation_only,
+                                 evaluation_only=evaluation_only)
     except Exception as exc:  # noqa: BLE001
         return _fallback(fn, f"C code generation failed ({exc})")
     target = _target(fn, source, cmd, directory)
     if target.exists():
-        return compiled(fn, cache_dir=directory, derivatives=derivatives)
+        return compiled(fn, cache_dir=directory, derivatives=derivatives, evaluation_only=evaluation_only)
     try:
-        return BackgroundBuild(fn, source, cmd, target, derivatives)
+        return BackgroundBuild(fn, source, cmd, target, derivatives, evaluation_only)
     except OSError as exc:
         return _fallback(fn, f"starting the compiler failed ({exc})")

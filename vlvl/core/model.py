@@ -144,6 +144,7 @@ def _unpickle_model(payload: bytes):
     model.__dict__.update(state)
     model._integrators = {}
     model._zsolvers = {}
+    model._pending_builds = {}
     return model
 
 
@@ -441,6 +442,16 @@ class Model:
         info = {"states": states, "algs": algs, "zrem": zrem, "elim": elim, "res": rem_res,
                 "xdot": xdot, "reconstruct": reconstruct}
         self._integrators[key] = info
+        if self._codegen and elim:
+            # evaluated on every output point of every chunk: on the CasADi VM it costs about ten
+            # times the compiled code (46 us against 4 us per point on callisto-slosh). Built in
+            # the background next to the DAE library (both modes); swapped in by refresh_codegen.
+            from .codegen import compile_in_background
+            built = compile_in_background(reconstruct, evaluation_only=True)
+            if isinstance(built, ca.Function):
+                info["reconstruct"] = built
+            else:
+                self._pending_builds = {**getattr(self, "_pending_builds", {}), key: built}
         return info
 
     def _dae_function(self, dummies):
@@ -452,6 +463,7 @@ class Model:
             from .codegen import compile_in_background, compiled
             if self._codegen == "wait":
                 dae = compiled(dae, derivatives=False)
+                self.refresh_codegen(wait=True)      # the reconstruction, built meanwhile
             else:        # cached library at once; otherwise built while runs use the CasADi VM
                 built = compile_in_background(dae)
                 if isinstance(built, ca.Function):
@@ -537,6 +549,9 @@ class Model:
             if fn is None:
                 continue
             del pending[key]
+            if key[0] == "partition":       # the reconstruction of the explicitly solved unknowns
+                self._integrators[key]["reconstruct"] = fn
+                continue
             self._integrators[key] = fn
             dummies = key[1]
             for k in [k for k in self._integrators if isinstance(k, tuple) and len(k) == 3 and k[0] == dummies
@@ -664,7 +679,8 @@ class Model:
         """Pickle support (multiprocessing, Dask workers): the symbolic and numeric CasADi objects are
         serialized with CasADi's pickle context; built integrators and solvers are caches and are
         rebuilt on first use where the model is unpickled."""
-        state = {k: v for k, v in self.__dict__.items() if k not in ("_integrators", "_zsolvers")}
+        state = {k: v for k, v in self.__dict__.items()
+                 if k not in ("_integrators", "_zsolvers", "_pending_builds")}   # compiler processes stay here
         with ca.global_pickle_context():
             payload = pickle.dumps(state, protocol=pickle.HIGHEST_PROTOCOL)
         return _unpickle_model, (payload,)

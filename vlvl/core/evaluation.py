@@ -93,6 +93,13 @@ class Evaluator:
         """Only the first output."""
         return self(*args)[0]
 
+    def nonzeros_first(self, *args) -> np.ndarray:
+        """Structural nonzeros of the first output (CasADi's column-major order), a copy."""
+        for k, a in enumerate(args):
+            self._bind(k, a)
+        self._eval()
+        return self.outs[0].copy()
+
     def sparse_first(self, *args):
         """First output as a SciPy CSC matrix (structural nonzeros only; no dense intermediate)."""
         import scipy.sparse as sp

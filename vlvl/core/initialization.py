@@ -31,6 +31,87 @@ def _sparse(dm):
     return sp.csc_matrix((np.asarray(dm.nonzeros()), (rows, cols)), shape=dm.shape)
 
 
+
+class _NewtonStructure:
+    """Sparsity of the initialization Newton step, built once per model and fixed-flag pattern.
+
+    The stacked Jacobian ``[d res/dw; d init/dw]`` always has the same structural nonzeros, so
+    its CSC arrays, the selection of the free columns and the CSC order of the augmented (KKT)
+    matrix ``[I Jn'; Jn -delta I]`` are computed here once; each Newton iteration then only
+    fills value arrays (scaling, row equilibration and the KKT matrix without a SciPy
+    construction per step).
+    """
+
+    def __init__(self, model, fixed):
+        from .evaluation import EvaluatorCache
+        self.ev = EvaluatorCache()
+        self.f_res, self.f_init = self.ev.get(model.f_res), self.ev.get(model.f_init_eq)
+        self.j_res, self.j_init = self.ev.get(model.f_jac), self.ev.get(model.f_init_jac)
+        s1, s2 = model.f_jac.sparsity_out(0), model.f_init_jac.sparsity_out(0)
+        n = s1.size2()
+        self.n_res, self.n_rows = s1.size1(), s1.size1() + s2.size1()
+        r1, c1 = (np.asarray(a, dtype=np.int64) for a in s1.get_triplet())
+        r2, c2 = (np.asarray(a, dtype=np.int64) for a in s2.get_triplet())
+        rows, cols = np.concatenate([r1, r2 + self.n_res]), np.concatenate([c1, c2])
+        order = np.lexsort((rows, cols))            # CSC order of the stacked matrix
+        self.perm, self.row, self.col = order, rows[order], cols[order]
+        self.indptr = np.searchsorted(self.col, np.arange(n + 1)).astype(np.int32)
+        self.indices = self.row.astype(np.int32)
+        self.shape = (self.n_rows, n)
+        free = np.flatnonzero(~fixed)
+        new_col = np.full(n, -1, dtype=np.int64)
+        new_col[free] = np.arange(free.size)
+        self.keep = new_col[self.col] >= 0           # entries in free columns (CSC order kept)
+        self.frow, self.fcol = self.row[self.keep], new_col[self.col[self.keep]]
+        nf, ne = free.size, self.n_rows
+        self.nf, self.ne = nf, ne
+        nk = self.frow.size
+        # KKT entries in a fixed list: I (nf), Jn' (nk), Jn (nk), -delta I (ne, only if delta != 0)
+        kr = np.concatenate([np.arange(nf), self.fcol, nf + self.frow, nf + np.arange(ne)])
+        kc = np.concatenate([np.arange(nf), nf + self.frow, self.fcol, nf + np.arange(ne)])
+        self._kkt = {}
+        for with_diag in (False, True):     # delta = 0: no diagonal block (COLAMD sees the pattern of Jn)
+            m = kr.size if with_diag else kr.size - ne
+            o = np.lexsort((kr[:m], kc[:m]))
+            self._kkt[with_diag] = (o, kr[:m][o].astype(np.int32), kc[:m][o])
+
+    def residual(self, w, p, d, u, t0):
+        return np.concatenate([self.f_res.first(w, p, d, u, t0), self.f_init.first(w, p, d, u, t0)])
+
+    def jacobian_values(self, w, p, d, u, t0):
+        """Nonzeros of the stacked Jacobian in CSC order (:attr:`row`, :attr:`col`)."""
+        return np.concatenate([self.j_res.nonzeros_first(w, p, d, u, t0),
+                               self.j_init.nonzeros_first(w, p, d, u, t0)])[self.perm]
+
+    def row_max(self, rows, vals):
+        out = np.zeros(self.n_rows)
+        np.maximum.at(out, rows, vals)
+        return out
+
+    def kkt(self, jn, delta):
+        """``[I Jn'; Jn -delta I]`` from the nonzeros ``jn`` of the scaled free-column Jacobian.
+
+        Entries of ``Jn`` that are zero at this point are left out of the pattern (as a SciPy
+        product would drop them): the LU's fill and pivots follow the numeric pattern."""
+        o, indices, cols = self._kkt[delta != 0.0]
+        n = self.nf + self.ne
+        nz = jn != 0.0
+        vals = np.concatenate([np.ones(self.nf), jn, jn] + ([np.full(self.ne, -delta)] if delta else []))[o]
+        keep = np.concatenate([np.ones(self.nf, dtype=bool), nz, nz]
+                              + ([np.ones(self.ne, dtype=bool)] if delta else []))[o]
+        indptr = np.zeros(n + 1, dtype=np.int32)
+        np.cumsum(np.bincount(cols[keep], minlength=n), out=indptr[1:])
+        return sp.csc_matrix((vals[keep], indices[keep], indptr), shape=(n, n))
+
+
+def _newton_structure(model, fixed) -> _NewtonStructure:
+    key = ("initial_newton", fixed.tobytes())
+    hit = model._integrators.get(key)
+    if hit is None:
+        hit = model._integrators[key] = _NewtonStructure(model, fixed)
+    return hit
+
+
 def start_vector(model, start: dict | None):
     """Start values and fixed flags of all unknowns, with overrides by dotted path."""
     red = model.reduced
@@ -93,44 +174,43 @@ def solve_initial(model, p, d, u, t0, w_start, fixed, max_iter=60, tol=1e-10):
     s = weight[free]
     scale_rows = np.ones(0)
     last_full = None
+    st = _newton_structure(model, fixed)
+    row, col = st.row, st.col
     for it in range(max_iter):
-        F = np.concatenate([np.asarray(model.f_res(w, p, d, u, t0)).ravel(),
-                            np.asarray(model.f_init_eq(w, p, d, u, t0)).ravel()])
+        F = st.residual(w, p, d, u, t0)
         if not np.all(np.isfinite(F)):
             bad = np.flatnonzero(~np.isfinite(F))[:5]
             raise InitializationError("initial equations evaluate to NaN/inf: " + "; ".join(
                 _eq_label(model, i) for i in bad))
-        J = sp.vstack([_sparse(model.f_jac(w, p, d, u, t0)), _sparse(model.f_init_jac(w, p, d, u, t0))]).tocsr()
-        bad_jac = ~np.isfinite(J.data)
+        data = st.jacobian_values(w, p, d, u, t0)
+        bad_jac = ~np.isfinite(data)
         if bad_jac.any():
             # a derivative undefined at this point (a kink or cusp the equations pass through):
             # take the zero subgradient instead of letting NaN poison the Newton step
-            rows = np.repeat(np.arange(J.shape[0]), np.diff(J.indptr))[bad_jac]
-            nonfinite_rows = sorted(set(rows.tolist()))
-            J.data[bad_jac] = 0.0
+            nonfinite_rows = sorted(set(row[bad_jac].tolist()))
+            data[bad_jac] = 0.0
         else:
             nonfinite_rows = []
-        J = J.tocsc()
         # each residual is measured against the size of its terms: |J_ij| * max(|w_j|, nominal_j)
-        mag = sp.diags(np.maximum(np.abs(w), nominal)) if w.size else sp.eye(0)
-        scale_rows = np.asarray(abs(J @ mag).max(axis=1).todense()).ravel() if J.shape[1] else np.ones(F.size)
+        mag = np.maximum(np.abs(w), nominal)
+        scale_rows = st.row_max(row, np.abs(data) * mag[col]) if w.size else np.ones(F.size)
         scale_rows = np.maximum(scale_rows, 1e-300)
         err = np.max(np.abs(F) / np.maximum(scale_rows, 1.0)) if F.size else 0.0
         if err < 1e-13 or (np.max(np.abs(F) / scale_rows) < 1e-13 if F.size else True):
             return w
-        Js = (J[:, free] @ sp.diags(s)).tocsc()
+        js = data[st.keep] * s[st.fcol]
         # equilibrate rows: stiff contact laws and unit constraints differ by many orders of magnitude
-        rs = np.asarray(abs(Js).max(axis=1).todense()).ravel() if Js.shape[1] else np.ones(F.size)
+        rs = st.row_max(st.frow, np.abs(js)) if st.nf else np.ones(F.size)
         rs = np.where(rs > 0, rs, 1.0)
-        Jn = (sp.diags(1.0 / rs) @ Js).tocsc()
+        jn = js / rs[st.frow]
         Fn = F / rs
-        nf, ne = Jn.shape[1], Jn.shape[0]
+        nf, ne = st.nf, st.ne
         # minimum-norm step from the augmented (KKT) system [I Jn'; Jn -delta I] [y; lam] = [0; -Fn]:
         # conditioned like Jn, not like Jn Jn' (stiff contacts next to kinematic constraints)
         rhs = np.concatenate([np.zeros(nf), -Fn])
         y = None
         for delta in (0.0, 1e-14, 1e-10):    # regularize only if the system is singular
-            K = sp.bmat([[sp.eye(nf), Jn.T], [Jn, -delta * sp.eye(ne)]], format="csc")
+            K = st.kkt(jn, delta)
             try:
                 sol = spla.splu(K).solve(rhs)
             except RuntimeError:
@@ -143,7 +223,7 @@ def solve_initial(model, p, d, u, t0, w_start, fixed, max_iter=60, tol=1e-10):
                 y = sol[:nf]
                 break
         if y is None:
-            y = spla.lsqr(Jn, -Fn)[0]
+            y = spla.lsqr(sp.csc_matrix((jn, (st.frow, st.fcol)), shape=(ne, nf)), -Fn)[0]
         dw = s * y
         # damped step on the scaled residual norm
         step = 1.0
@@ -154,8 +234,7 @@ def solve_initial(model, p, d, u, t0, w_start, fixed, max_iter=60, tol=1e-10):
         for _ in range(12):
             wt = w.copy()
             wt[free] += step * dw
-            Ft = np.concatenate([np.asarray(model.f_res(wt, p, d, u, t0)).ravel(),
-                                 np.asarray(model.f_init_eq(wt, p, d, u, t0)).ravel()])
+            Ft = st.residual(wt, p, d, u, t0)
             if np.all(np.isfinite(Ft)) and _norm(Ft / scale_rows) < (1 - 1e-4 * step) * base + 1e-300:
                 break
             step *= 0.5
@@ -172,8 +251,7 @@ def solve_initial(model, p, d, u, t0, w_start, fixed, max_iter=60, tol=1e-10):
                 + "\n  hint: check start values and parameters that make a square root, a division or a "
                   "logarithm undefined")
         w = wt
-    F = np.concatenate([np.asarray(model.f_res(w, p, d, u, t0)).ravel(),
-                        np.asarray(model.f_init_eq(w, p, d, u, t0)).ravel()])
+    F = st.residual(w, p, d, u, t0)
     if F.size == 0 or np.max(np.abs(F) / np.maximum(scale_rows, 1.0)) < 1e-9:
         return w   # converged as far as rounding allows
     worst = np.argsort(-np.abs(F))[:5]

@@ -665,3 +665,19 @@ def test_relation_in_equations(tmp_path, kind):
     res = m.simulate(3.0, 0.01, event_rows=False)
     r = simulate_fmu(path, stop_time=3.0, output_interval=0.01, output=["h", "v"], relative_tolerance=TOL)
     assert max(_max_rel(r, res, ["h", "v"]).values()) < 1e-4
+
+
+def test_export_of_a_codegen_model(tmp_path, monkeypatch):
+    """A model compiled with codegen (its reconstruction of the explicitly solved unknowns then a
+    compiled library) exports the same FMU physics: the export builds on the symbolic functions."""
+    monkeypatch.setenv("VLVL_CACHE_DIR", str(tmp_path / "cg"))
+    m = vl.compile(Driven(), codegen="wait")
+    res = m.simulate(2.0, 0.01, inputs={"f": 1.0}, event_rows=False)    # builds the libraries
+    info = m.partition_info(m.default_dummies)
+    assert info["elim"] and info["reconstruct_eval"].class_name() == "External"
+    path = export_fmu(m, tmp_path / "driven_cg.fmu", kind="cs", stop_time=2.0, cross_platforms=())
+    assert validate_fmu(path) == []
+    r = simulate_fmu(path, stop_time=2.0, output_interval=0.01, output=["pos", "spring.f"],
+                     relative_tolerance=TOL, input=np.array([(0.0, 1.0), (2.0, 1.0)],
+                                                            dtype=[("time", float), ("f", float)]))
+    assert max(_max_rel(r, res, ["pos", "spring.f"]).values()) < 1e-4

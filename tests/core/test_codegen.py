@@ -211,7 +211,8 @@ def test_model_codegen_compiles_dae_and_reconstruction(cache, mode):
     cg.simulate(t_end=0.1, dt_out=0.01)          # background mode: the VM runs while gcc builds
     assert cg.refresh_codegen(wait=True) == 0
     infos = [v for k, v in cg._integrators.items() if isinstance(k, tuple) and k[0] == "partition"]
-    assert infos and all(i["reconstruct"].class_name() == "External" for i in infos if i["elim"])
+    assert infos and all(i["reconstruct_eval"].class_name() == "External" for i in infos if i["elim"])
+    assert all(i["reconstruct"].class_name() != "External" for i in infos)     # symbolic, for the FMU
     assert any(i["elim"] for i in infos)
     res = cg.simulate(t_end=2.0, dt_out=0.01)
     for name in ("mass.s", "spring.f", "damper.f", "mass.a"):

@@ -414,8 +414,9 @@ class Model:
         """States, implicit and explicitly solved algebraic unknowns for one state selection (cached).
 
         Keys: ``states``, ``algs`` (all algebraic), ``zrem`` (left to IDAS), ``elim`` (solved
-        explicitly), ``res`` and ``xdot`` (expressions of x, zrem, p, d, u, t) and ``reconstruct``
-        (Function giving the eliminated unknowns).
+        explicitly), ``res`` and ``xdot`` (expressions of x, zrem, p, d, u, t), ``reconstruct``
+        (symbolic Function giving the eliminated unknowns) and ``reconstruct_eval`` (the same for
+        numeric evaluation; compiled with codegen).
         """
         key = ("partition", dummies)
         if key in self._integrators:
@@ -439,8 +440,10 @@ class Model:
         zr = _vcat([L.w[j] for j in zrem])
         reconstruct = ca.Function("reconstruct", [x, zr, L.P, L.D, L.U, L.t], [dst],
                                   ["x", "z", "p", "d", "u", "t"], ["w_elim"])
+        # "reconstruct" stays symbolic (the FMU export calls it on SX); "reconstruct_eval" is what
+        # numeric evaluation uses: the compiled library once codegen has built it
         info = {"states": states, "algs": algs, "zrem": zrem, "elim": elim, "res": rem_res,
-                "xdot": xdot, "reconstruct": reconstruct}
+                "xdot": xdot, "reconstruct": reconstruct, "reconstruct_eval": reconstruct}
         self._integrators[key] = info
         if self._codegen and elim:
             # evaluated on every output point of every chunk: on the CasADi VM it costs about ten
@@ -449,7 +452,7 @@ class Model:
             from .codegen import compile_in_background
             built = compile_in_background(reconstruct, evaluation_only=True)
             if isinstance(built, ca.Function):
-                info["reconstruct"] = built
+                info["reconstruct_eval"] = built
             else:
                 self._pending_builds = {**getattr(self, "_pending_builds", {}), key: built}
         return info
@@ -550,7 +553,7 @@ class Model:
                 continue
             del pending[key]
             if key[0] == "partition":       # the reconstruction of the explicitly solved unknowns
-                self._integrators[key]["reconstruct"] = fn
+                self._integrators[key]["reconstruct_eval"] = fn
                 continue
             self._integrators[key] = fn
             dummies = key[1]

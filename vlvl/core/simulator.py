@@ -778,7 +778,7 @@ class Simulation:
         W[zrem, :] = Z
         if elim:
             uc, um = self._u_cols(pts)
-            W[elim, :] = self.ev.get(info["reconstruct"], n, (True, True, False, False, um, True))(
+            W[elim, :] = self.ev.get(info["reconstruct_eval"], n, (True, True, False, False, um, True))(
                 X, Z, self.p, d, uc, np.asarray(pts, dtype=float))[0].reshape(len(elim), n)
         return W
 

@@ -202,7 +202,7 @@ def solve_initial(model, p, d, u, t0, w_start, fixed, max_iter=60, tol=1e-10):
         # equilibrate rows: stiff contact laws and unit constraints differ by many orders of magnitude
         rs = st.row_max(st.frow, np.abs(js)) if st.nf else np.ones(F.size)
         rs = np.where(rs > 0, rs, 1.0)
-        jn = js / rs[st.frow]
+        jn = js * (1.0 / rs)[st.frow]      # as diag(1/rs) @ Js: the same rounding as a SciPy product
         Fn = F / rs
         nf, ne = st.nf, st.ne
         # minimum-norm step from the augmented (KKT) system [I Jn'; Jn -delta I] [y; lam] = [0; -Fn]:

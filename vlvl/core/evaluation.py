@@ -43,8 +43,11 @@ class Evaluator:
             if not fn.sparsity_in(k).is_dense():
                 raise ValueError(f"Evaluator: input {k} of {fn.name()} is not dense")
         self.buf, self._eval = fn.buffer()
-        self._set_arg = self.buf.set_arg
-        self._args = [None] * n_in
+        # one persistent input array per argument, bound once: a call copies its values in (a copy
+        # costs far less than rebinding memory through SWIG on every call)
+        self._in = [np.zeros(size) for size in self.sizes_in]
+        for k, a in enumerate(self._in):
+            self.buf.set_arg(k, memoryview(a))
         self.outs = []
         self._scatter = []
         for k in range(fn.n_out()):
@@ -60,19 +63,32 @@ class Evaluator:
                 self._scatter.append((rows, cols, idx))
 
     def _bind(self, k, a):
-        if a is self._args[k]:
-            return                  # the same array is bound already (its memory is read at each call)
-        # CasADi stores a (rows, n) matrix column by column: that is the C order of its transpose
-        if not (type(a) is np.ndarray and a.ndim == 1 and a.dtype == np.float64 and a.flags.c_contiguous):
-            a = np.asarray(a, dtype=float)
+        buf = self._in[k]
+        if type(a) is np.ndarray:
+            if a.ndim <= 1:
+                if a.size != buf.size:
+                    self._size_error(k, a.size)
+                buf[:] = a.reshape(-1) if a.ndim == 0 else a
+                return
             if a.ndim == 2:
-                a = a.T
-            a = np.ascontiguousarray(a).ravel()
-        if a.size != self.sizes_in[k]:
-            raise ValueError(f"Evaluator({self.fn.name()}): input {k} has {a.size} values, "
-                             f"expected {self.sizes_in[k]}")
-        self._args[k] = a           # keep the memory alive during the call
-        self._set_arg(k, memoryview(a))
+                # CasADi stores a (rows, n) matrix column by column: the C order of its transpose
+                if a.size != buf.size:
+                    self._size_error(k, a.size)
+                buf.reshape(a.shape[1], a.shape[0])[...] = a.T
+                return
+        elif type(a) is float and buf.size == 1:
+            buf[0] = a
+            return
+        arr = np.asarray(a, dtype=float)
+        if arr.ndim == 2:
+            arr = arr.T
+        arr = arr.ravel()
+        if arr.size != buf.size:
+            self._size_error(k, arr.size)
+        buf[:] = arr
+
+    def _size_error(self, k, n):
+        raise ValueError(f"Evaluator({self.fn.name()}): input {k} has {n} values, expected {self.sizes_in[k]}")
 
     def __call__(self, *args):
         """Evaluate; returns a list of dense arrays, ``(rows, n)`` for maps, ``(rows,)`` otherwise."""

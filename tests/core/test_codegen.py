@@ -209,6 +209,8 @@ def test_model_codegen_compiles_dae_and_reconstruction(cache, mode):
     cg = vl.compile(MassSpringDamper(), codegen=mode)
     ref = plain.simulate(t_end=2.0, dt_out=0.01)
     cg.simulate(t_end=0.1, dt_out=0.01)          # background mode: the VM runs while gcc builds
+    if mode is True:       # one compiler at a time: the reconstruction waits for the DAE library
+        assert list(cg._deferred_builds) and all(k[0] == "dae" for k in cg._pending_builds)
     assert cg.refresh_codegen(wait=True) == 0
     infos = [v for k, v in cg._integrators.items() if isinstance(k, tuple) and k[0] == "partition"]
     assert infos and all(i["reconstruct_eval"].class_name() == "External" for i in infos if i["elim"])

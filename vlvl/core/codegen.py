@@ -464,14 +464,17 @@ atexit.register(_wait_pending)
 
 
 def compile_in_background(fn: ca.Function, *, cache_dir: str | os.PathLike | None = None,
-                          derivatives: bool = False, evaluation_only: bool = False):
+                          derivatives: bool = False, evaluation_only: bool = False, start: bool = True):
     """Compiled ``fn`` if its library is cached, else a :class:`BackgroundBuild` already running.
+
+    ``start=False`` only looks in the cache: ``None`` instead of starting a build.
 
     Returns
     -------
-    casadi.Function or BackgroundBuild
+    casadi.Function, BackgroundBuild or None
         The external function (cache hit, loaded at once), ``fn`` itself with a
-        :class:`CodegenWarning` (no compiler, code generation failed), or the running build.
+        :class:`CodegenWarning` (no compiler, code generation failed), the running build, or
+        ``None`` (not cached and ``start=False``).
     """
     if fn.class_name() == "External":
         return fn
@@ -491,6 +494,8 @@ def compile_in_background(fn: ca.Function, *, cache_dir: str | os.PathLike | Non
     target = _target(fn, source, cmd, directory)
     if target.exists():
         return compiled(fn, cache_dir=directory, derivatives=derivatives, evaluation_only=evaluation_only)
+    if not start:
+        return None
     try:
         return BackgroundBuild(fn, source, cmd, target, derivatives, evaluation_only)
     except OSError as exc:

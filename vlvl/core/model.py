@@ -145,6 +145,7 @@ def _unpickle_model(payload: bytes):
     model._integrators = {}
     model._zsolvers = {}
     model._pending_builds = {}
+    model._deferred_builds = {}
     return model
 
 
@@ -447,12 +448,16 @@ class Model:
         self._integrators[key] = info
         if self._codegen and elim:
             # evaluated on every output point of every chunk: on the CasADi VM it costs about ten
-            # times the compiled code (46 us against 4 us per point on callisto-slosh). Built in
-            # the background next to the DAE library (both modes); swapped in by refresh_codegen.
+            # times the compiled code (46 us against 4 us per point on callisto-slosh). "wait":
+            # built in the background while the DAE library is compiled; background codegen: a
+            # cached library is loaded at once, else the build starts once the DAE's has finished
+            # (refresh_codegen), so the first runs on the VM compete with one compiler only.
             from .codegen import compile_in_background
-            built = compile_in_background(reconstruct, evaluation_only=True)
+            built = compile_in_background(reconstruct, evaluation_only=True, start=self._codegen == "wait")
             if isinstance(built, ca.Function):
                 info["reconstruct_eval"] = built
+            elif built is None:
+                self._deferred_builds = {**getattr(self, "_deferred_builds", {}), key: reconstruct}
             else:
                 self._pending_builds = {**getattr(self, "_pending_builds", {}), key: built}
         return info
@@ -544,23 +549,41 @@ class Model:
         return dae
 
     def refresh_codegen(self, wait: bool = False) -> int:
-        """Swap in the compiled DAE functions whose background build has finished (or wait for
-        them); integrators of the plain function are dropped. Returns the number still pending."""
-        pending = getattr(self, "_pending_builds", {})
-        for key, build in list(pending.items()):
-            fn = build.wait() if wait else build.poll()
-            if fn is None:
-                continue
-            del pending[key]
-            if key[0] == "partition":       # the reconstruction of the explicitly solved unknowns
-                self._integrators[key]["reconstruct_eval"] = fn
-                continue
-            self._integrators[key] = fn
-            dummies = key[1]
-            for k in [k for k in self._integrators if isinstance(k, tuple) and len(k) == 3 and k[0] == dummies
-                      and isinstance(k[1], int)]:
-                del self._integrators[k]
-        return len(pending)
+        """Swap in the compiled DAE functions and reconstructions whose background build has
+        finished (or wait for them); integrators of the plain function are dropped. A deferred
+        reconstruction build starts once no DAE build is pending. Returns the number of builds
+        still pending or not started."""
+        if not hasattr(self, "_pending_builds"):
+            self._pending_builds = {}
+        pending = self._pending_builds
+        while True:
+            for key, build in list(pending.items()):
+                fn = build.wait() if wait else build.poll()
+                if fn is None:
+                    continue
+                del pending[key]
+                if key[0] == "partition":       # the reconstruction of the explicitly solved unknowns
+                    self._integrators[key]["reconstruct_eval"] = fn
+                    continue
+                self._integrators[key] = fn
+                dummies = key[1]
+                for k in [k for k in self._integrators if isinstance(k, tuple) and len(k) == 3
+                          and k[0] == dummies and isinstance(k[1], int)]:
+                    del self._integrators[k]
+            deferred = getattr(self, "_deferred_builds", {})
+            if not deferred or any(k[0] == "dae" for k in pending):
+                break
+            from .codegen import compile_in_background
+            for key, fn in list(deferred.items()):       # the DAE libraries are done: next builds
+                del deferred[key]
+                built = compile_in_background(fn, evaluation_only=True)
+                if isinstance(built, ca.Function):
+                    self._integrators[key]["reconstruct_eval"] = built
+                else:
+                    pending[key] = built
+            if not wait:
+                break
+        return len(pending) + len(getattr(self, "_deferred_builds", {}))
 
     def zsolver(self, dummies):
         """Newton solver for the algebraic unknowns given states (consistent re-initialization)."""
@@ -682,8 +705,8 @@ class Model:
         """Pickle support (multiprocessing, Dask workers): the symbolic and numeric CasADi objects are
         serialized with CasADi's pickle context; built integrators and solvers are caches and are
         rebuilt on first use where the model is unpickled."""
-        state = {k: v for k, v in self.__dict__.items()
-                 if k not in ("_integrators", "_zsolvers", "_pending_builds")}   # compiler processes stay here
+        state = {k: v for k, v in self.__dict__.items()       # compiler processes stay here
+                 if k not in ("_integrators", "_zsolvers", "_pending_builds", "_deferred_builds")}
         with ca.global_pickle_context():
             payload = pickle.dumps(state, protocol=pickle.HIGHEST_PROTOCOL)
         return _unpickle_model, (payload,)

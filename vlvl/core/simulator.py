@@ -248,7 +248,7 @@ class Simulation:
         if not (np.isfinite(t_start) and np.isfinite(t_end)) or t_end <= t_start:
             raise VlvlError(f"simulate(): t_end ({t_end}) must be finite and greater than t_start ({t_start})")
         self.m = model
-        if getattr(model, "_pending_builds", None):
+        if getattr(model, "_pending_builds", None) or getattr(model, "_deferred_builds", None):
             model.refresh_codegen()          # a background C build finished: use it from this run on
         self.t0, self.t1 = float(t_start), float(t_end)
         span = self.t1 - self.t0

@@ -207,8 +207,10 @@ def render(cur, base, limit, env, args, sha_cur, sha_base):
     a("")
     a("## Where the time goes now")
     a("")
+    cg = cur.get("callisto_codegen") or cur.get("callisto_plain") or {}
     for line in WHERE:
-        a(line)
+        a(line.format(jac=f"{cg.get('jacobian_evaluations', 0):,}", steps=f"{cg.get('steps', 0):,}",
+                      retries=cg.get("option_fallbacks", "-")))
     return "\n".join(L) + "\n"
 
 
@@ -216,7 +218,17 @@ WHERE = [
     "* **IDAS itself** is most of a steady `callisto-slosh` run. vlvl's DAE carries every algebraic unknown "
     "the flat model has after alias elimination (143 for Callisto; the pendulum chain has several per link), "
     "so each step costs more than in a hand-reduced `M a = f`: the remaining factor against the hand-written "
-    "chain is IDAS work on a larger system (more steps and a larger Jacobian), not Python around it.",
+    "chain is IDAS work on a larger system (more steps and a larger Jacobian), not Python around it. A "
+    "py-spy profile with native frames of a steady codegen run (at 8c80bf4) puts 35 % of the wall in "
+    "IDASolve: linear-solver setups 22 % (CasADi's sparse QR factorization 13 %, the compiled Jacobian 7 %), "
+    "residuals 10 %, solves 5 %; IDAS asks for a new Jacobian about every second step ({jac} setups for "
+    "{steps} steps in this run), which neither `cj_scaling` nor CasADi's `csparse` LU (slower than its QR "
+    "here) changes. RTF 80 needs a smaller system (tearing the algebraic loops down to their iteration "
+    "variables), not less Python.",
+    "* **Chunks and restarts**: a chunk is one IDAS call; its point count is a power of two (one cached "
+    "integrator per count) and it starts at 16 after events. Any count and no ramp after events cut the "
+    "calls on `callisto-slosh` from 120 to 50 but save few steps (IDAS's restart ramp is "
+    "short): not done, as every new count builds another integrator.",
     "* **Events**: each event runs the event iteration in Python (relation update, `when` clauses, a "
     "consistent re-solve of the algebraic unknowns (dense LU up to 120 unknowns, sparse above), an IDAS restart). A few milliseconds per "
     "event: far from the 5,000 time events per second goal, which needs the event iteration and the restart in "
@@ -234,7 +246,16 @@ WHERE = [
     "consistent but CasADi starts their derivatives at zero; the first local error estimate of such an "
     "unknown is then ~h dz/dt instead of O(h^2), and for unknowns near zero (weight 1/atol) the error test "
     "fails for every h down to hmin. Leaving the algebraic unknowns out of the error test "
-    "(`suppress_algebraic`) fixes it; that order is now found once per model and kept.",
+    "(`suppress_algebraic`) fixes it; that order is now found once per model and kept (the row \"calls on a "
+    "fallback option set\" counts the calls made on a set other than the first; calls retried on another "
+    "set in this run's steady codegen simulate: {retries}). Making it the primary "
+    "set for every model saves steps on the pendulum chain (N = 4: 3,092 to 1,996) but "
+    "slows the penalty-contact touchdown runs by far and moves about 25 tests out of their tolerances: not done.",
+    "* **Per-run fixed costs**: the initialization Newton builds its sparsity (stacked Jacobian, free columns, "
+    "KKT order) once per model and fills arrays per step (`initialization._NewtonStructure`; 144 ms to 30 ms "
+    "on `callisto-slosh`); the reconstruction of the explicitly solved unknowns is compiled with the DAE "
+    "(46 us to 4 us per output point); the Hermite dip test of event detection runs only where a dip is "
+    "possible (a bound on the cubic's basis).",
 ]
 
 

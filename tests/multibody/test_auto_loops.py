@@ -128,9 +128,6 @@ class Fourbar1Auto(vl.Component):
         self.b3 = BodyCylinder(r=[-1.0, 0.3, 0.1], diameter=0.05)
         self.rev = Revolute(n=[0.0, 1.0, 0.0])
         self.rev1 = Revolute(n=[0.0, 0.0, 1.0])
-        self.j3 = Revolute(n=[1.0, 0.0, 0.0])
-        self.j4 = Revolute(n=[0.0, 1.0, 0.0])
-        self.j5 = Revolute(n=[0.0, 0.0, 1.0])
         self.connect(self.world.frame_b, self.j1.frame_a, self.b0.frame_a)
         self.connect(self.b0.frame_b, self.j2.frame_a)
         self.connect(self.j2.frame_b, self.b2.frame_a)
@@ -138,6 +135,13 @@ class Fourbar1Auto(vl.Component):
         self.connect(self.b2.frame_b, self.rev.frame_a)
         self.connect(self.rev.frame_b, self.rev1.frame_a)
         self.connect(self.rev1.frame_b, self.b3.frame_a)
+        self.close_b1_b3()
+
+    def close_b1_b3(self):
+        """Three torque-free revolutes (x, y, z) from b1 to b3."""
+        self.j3 = Revolute(n=[1.0, 0.0, 0.0])
+        self.j4 = Revolute(n=[0.0, 1.0, 0.0])
+        self.j5 = Revolute(n=[0.0, 0.0, 1.0])
         self.connect(self.b1.frame_b, self.j3.frame_a)
         self.connect(self.j3.frame_b, self.j4.frame_a)
         self.connect(self.j4.frame_b, self.j5.frame_a)
@@ -278,29 +282,12 @@ def test_tree_models_have_no_loops():
     assert model.flat.loops == [] and "kinematic loops" not in model.summary()
 
 
-class SphericalLoop(vl.Component):
+class SphericalLoop(Fourbar1Auto):
     """Fourbar1 with its three torque-free revolutes at b1 replaced by a Spherical joint (quaternion states)."""
 
-    def __init__(self, **kw):
-        super().__init__(**kw)
+    def close_b1_b3(self):
         from vlvl.multibody import Spherical
-        self.world = World()
-        self.j1 = Revolute(n=[1.0, 0.0, 0.0], phi=vl.Start(0.0, fixed=True), w=vl.Start(5.2, fixed=True))
-        self.j2 = Prismatic(n=[1.0, 0.0, 0.0], s=vl.Guess(-0.2))
-        self.b0 = FixedTranslation(r=[1.2, 0.0, 0.0])
-        self.b1 = BodyCylinder(r=[0.0, 0.5, 0.1], diameter=0.05)
-        self.b2 = BodyCylinder(r=[0.0, 0.2, 0.0], diameter=0.05)
-        self.b3 = BodyCylinder(r=[-1.0, 0.3, 0.1], diameter=0.05)
-        self.rev = Revolute(n=[0.0, 1.0, 0.0])
-        self.rev1 = Revolute(n=[0.0, 0.0, 1.0])
         self.sph = Spherical()
-        self.connect(self.world.frame_b, self.j1.frame_a, self.b0.frame_a)
-        self.connect(self.b0.frame_b, self.j2.frame_a)
-        self.connect(self.j2.frame_b, self.b2.frame_a)
-        self.connect(self.j1.frame_b, self.b1.frame_a)
-        self.connect(self.b2.frame_b, self.rev.frame_a)
-        self.connect(self.rev.frame_b, self.rev1.frame_a)
-        self.connect(self.rev1.frame_b, self.b3.frame_a)
         self.connect(self.b1.frame_b, self.sph.frame_a)
         self.connect(self.sph.frame_b, self.b3.frame_b)
 

@@ -24,13 +24,6 @@ def _norm(x) -> float:
     with np.errstate(over="ignore", invalid="ignore"):
         return float(np.linalg.norm(x))
 
-def _sparse(dm):
-    """CasADi DM (sparse) -> scipy CSC."""
-    sp_ = dm.sparsity()
-    rows, cols = sp_.get_triplet()
-    return sp.csc_matrix((np.asarray(dm.nonzeros()), (rows, cols)), shape=dm.shape)
-
-
 
 class _NewtonStructure:
     """Sparsity of the initialization Newton step, built once per model and fixed-flag pattern.

@@ -310,6 +310,43 @@ def test_implicit_algebraic_unknowns(tmp_path, kind):
     assert max(_max_rel(r2, res2, ["x", "z"]).values()) < 1e-4
 
 
+class PivotSwap(vl.Component):
+    """a z1 + z2 = 1, z1 - a z2 = 0 with a = 2 before t = 1 and 1e-9 after: an algebraic loop whose
+    pivot entry (an ``a``) nearly vanishes at the time event, so the pivot order the FMU keeps for
+    its sparse LU is no longer usable and has to be chosen again. z1 = a / (1 + a^2),
+    z2 = 1 / (1 + a^2), and x' = z1 gives x = 0.4 t before the event and 0.4 + 1e-9 (t - 1) after."""
+
+    x = vl.Variable(0.0, fixed=True)
+    z1 = vl.Variable(0.5)
+    z2 = vl.Variable(0.5)
+
+    def equations(self):
+        import casadi as ca
+        a = ca.if_else(self.time >= 1.0, 1e-9, 2.0)
+        self.eq(a * self.z1 + self.z2, 1.0)
+        self.eq(self.z1 - a * self.z2, 0.0)
+        self.eq(self.der(self.x), self.z1)
+
+
+@pytest.mark.parametrize("kind", ["cs", "me"])
+def test_sparse_lu_chooses_a_new_pivot_order(tmp_path, kind):
+    m = vl.compile(PivotSwap())
+    assert len(m.partition_info(m.default_dummies)["zrem"]) == 2
+    path = export_fmu(m, tmp_path / f"pivot_{kind}.fmu", kind=kind, stop_time=2.0)
+    log = []
+    r = simulate_fmu(path, stop_time=2.0, output_interval=0.01, output=["x", "z1", "z2"], relative_tolerance=TOL,
+                     debug_logging=kind == "cs", logger=lambda *a: log.append(a[-1].decode()))
+    keep = np.abs(r["time"] - 1.0) > 1e-6      # at t = 1 itself CS reports the left limit, ME both
+    t, x, z1, z2 = r["time"][keep], r["x"][keep], r["z1"][keep], r["z2"][keep]
+    a = np.where(t >= 1.0, 1e-9, 2.0)
+    assert np.max(np.abs(z1 - a / (1 + a * a))) < 1e-10
+    assert np.max(np.abs(z2 - 1 / (1 + a * a))) < 1e-10
+    assert np.max(np.abs(x - np.where(t >= 1.0, 0.4 + 1e-9 * (t - 1.0), 0.4 * t))) < 1e-7
+    if kind == "cs":      # the kept order failed at the event and a new one was chosen
+        stats = [ln for ln in log if "pivot order" in ln]
+        assert stats and int(re.search(r"\((\d+) with a new pivot order\)", stats[-1]).group(1)) >= 2
+
+
 def test_unsupported_requests_are_errors(models, tmp_path):
     with pytest.raises(vl.VlvlError, match="FMI version"):
         export_fmu(models["oscillator"], tmp_path / "x.fmu", fmi_version="3.0")

@@ -155,7 +155,7 @@ def export_fmu(model, path, fmi_version: str = "2.0", kind: str = "cs", *, model
              "NV": len(fns.real_input_u), "NREAL": len(reals), "NINT": len(ints), "NBOOL": len(bools),
              "VLVL_RADAU": int(cs_method in ("radau5", "auto")), "NIE": len(model.flat.initial_equations)}
     arrays = [
-        ("int", "vlvl_states", states), ("int", "vlvl_zrem", zrem),
+        ("int", "vlvl_states", states), ("int", "vlvl_zrem", zrem), ("int", "vlvl_zcol", fns.z_columns),
         ("double", "vlvl_x0", x0), ("double", "vlvl_z0", w0[zrem]), ("double", "vlvl_p0", L.p_values),
         ("double", "vlvl_u0", u_start), ("double", "vlvl_dv_start", L.dv_start),
         ("double", "vlvl_r0", np.asarray(d0, dtype=float)[len(L.dv):len(L.dv) + len(L.r)]),

@@ -52,8 +52,9 @@ typedef struct {
     double *zLU;
     int *zpiv;
     void *zsp;              /* SpLU of zLU */
+    double zs[3 * MAX1(NZ)];  /* CS (Radau): z at the collocation points of the current step */
     int zlu_ok;
-    long n_zlu, n_zit;
+    long n_zlu, n_zlu_dense, n_zit;
     double h;               /* CS: current internal step */
     int jac_kept;           /* CS: c->J holds a Jacobian from an earlier point (kept across doStep) */
     double M_h;             /* CS: step size of the factorized iteration matrix (0: none) */
@@ -177,31 +178,75 @@ static void lu_solve(int n, const double *A, const int *piv, double *b) {
     }
 }
 
-/* The factors of lu_factor stored sparse: L by columns (strictly lower, unit diagonal), U by rows
- * (strictly upper) and U's diagonal. The Jacobians of assembled models are block-triangular and
- * sparse, and partial pivoting keeps their factors sparse (Callisto: 820 nonzeros of 20,449), so the
- * many solves with a kept factorization cost O(nnz) instead of O(n^2). */
+/* Sparse LU of d res / d z with a kept row order (the refactorization of KLU): the columns are taken
+ * in the fill-reducing order vlvl_zcol (COLAMD, chosen at export), the rows in the order of one dense
+ * factorization with partial pivoting; the structural pattern of L and U follows from the
+ * Jacobian's sparsity and that order by symbolic elimination (fill included), and every later
+ * refresh only recomputes the numbers, in O(flops of the factors) (Callisto: 143 unknowns, 537
+ * nonzeros in A, 1,125 in L and U, 1,981 in the natural column order). A multiplier above
+ * SPLU_GROWTH (KLU's pivot tolerance 0.001: the kept order has become unstable) or a zero pivot
+ * sends the next refresh back to a dense, pivoted factorization. Rows of L and U are
+ * stored by rows, so both triangular solves are dot products over contiguous arrays. */
+#define SPLU_GROWTH 1e3
 typedef struct {
-    int n, cap;
-    int *lp, *li, *up, *ui;
-    double *lx, *ux, *ud;
+    int n, ok;                  /* ok: the symbolic part matches the kept order */
+    int lcap, ucap;
+    int *perm;                  /* row i of P A Q is row perm[i] of A */
+    int *cqi;                   /* column j of A is column cqi[j] of A Q (Q: vlvl_zcol, fill-reducing) */
+    int *arp, *arj, *arq;       /* A by rows: column arj in A Q, CasADi nonzero index arq, arp[r] .. arp[r+1] */
+    int *lp, *lj, *up, *uj;     /* L (strictly lower) and U (strictly upper) by rows, columns ascending */
+    double *lx, *ux, *udi;      /* their values and the inverse of U's diagonal */
+    double *w;                  /* dense work row (all zero between calls) */
 } SpLU;
 
-static int splu_build(Inst *c, SpLU *S, int n, const double *A);
-static void splu_solve(const SpLU *S, const int *piv, double *b) {
-    int i, k, q, n = S->n;
-    for (k = 0; k < n; k++)
-        if (piv[k] != k) { double tmp = b[k]; b[k] = b[piv[k]]; b[piv[k]] = tmp; }
-    for (k = 0; k < n; k++) {
-        double bk = b[k];
-        if (bk == 0.0) continue;
-        for (q = S->lp[k]; q < S->lp[k + 1]; q++) b[S->li[q]] -= S->lx[q] * bk;
+static int splu_symbolic(Inst *c, SpLU *S, const int *piv, const casadi_int *sp);
+
+/* numbers of L and U from the nonzeros nz of A (CasADi's order) in the kept row order */
+static int splu_refactor(SpLU *S, const double *nz) {
+    int i, q, p, n = S->n, bad = 0;
+    double *w = S->w;
+    for (i = 0; i < n; i++) {
+        int r = S->perm[i];
+        double d, amax;
+        for (q = S->arp[r]; q < S->arp[r + 1]; q++) w[S->arj[q]] = nz[S->arq[q]];
+        for (q = S->lp[i]; q < S->lp[i + 1]; q++) {
+            int k = S->lj[q];
+            double lik = w[k] * S->udi[k];
+            w[k] = 0.0;
+            S->lx[q] = lik;
+            if (!(fabs(lik) <= SPLU_GROWTH)) bad = 1;
+            if (lik != 0.0)
+                for (p = S->up[k]; p < S->up[k + 1]; p++) w[S->uj[p]] -= lik * S->ux[p];
+        }
+        d = w[i];
+        w[i] = 0.0;
+        amax = fabs(d);
+        for (q = S->up[i]; q < S->up[i + 1]; q++) {
+            double v = w[S->uj[q]];
+            w[S->uj[q]] = 0.0;
+            S->ux[q] = v;
+            if (fabs(v) > amax) amax = fabs(v);
+        }
+        if (!(fabs(d) > 1e-14 * amax) || !isfinite(amax)) bad = 1;
+        S->udi[i] = d != 0.0 ? 1.0 / d : 0.0;
+    }
+    return bad ? -1 : 0;
+}
+
+/* b := A^-1 b (tmp: n doubles of scratch); P A Q = L U, so x = Q U^-1 L^-1 P b */
+static void splu_solve(const SpLU *S, double *b, double *tmp) {
+    int i, q, n = S->n;
+    for (i = 0; i < n; i++) {
+        double acc = b[S->perm[i]];
+        for (q = S->lp[i]; q < S->lp[i + 1]; q++) acc -= S->lx[q] * tmp[S->lj[q]];
+        tmp[i] = acc;
     }
     for (i = n - 1; i >= 0; i--) {
-        double acc = b[i];
-        for (q = S->up[i]; q < S->up[i + 1]; q++) acc -= S->ux[q] * b[S->ui[q]];
-        b[i] = acc / S->ud[i];
+        double acc = tmp[i];
+        for (q = S->up[i]; q < S->up[i + 1]; q++) acc -= S->ux[q] * tmp[S->uj[q]];
+        tmp[i] = acc * S->udi[i];
     }
+    for (i = 0; i < n; i++) b[vlvl_zcol[i]] = tmp[i];
 }
 
 /* ------------------------------------------------------------------ continuous evaluation */
@@ -211,56 +256,84 @@ static void splu_solve(const SpLU *S, const int *piv, double *b) {
  * refreshed only when the iteration contracts poorly (rate > 0.25) or diverges, as the stiff
  * integrators do with their iteration matrix. The fixed point is res = 0 whatever LU is used, so a
  * stale factorization (other point, other mode) costs iterations, never accuracy. A residual that
- * already rounds to the converged point returns without any Jacobian. */
+ * already rounds to the converged point returns without any Jacobian. A refresh is the sparse
+ * Jacobian and SpLU's numeric refactorization (about 45 us on Callisto, against 4.5 us for an
+ * iteration); the iteration stops when the step, or the error left after it estimated from the
+ * contraction rate, is below ZTOL relative to 1 + |z|. */
 static int zlu_refresh(Inst *c, const double *x, const double *z, double t) {
 #if NZ > 0
-    if (call_jacx(c, x, z, t, NULL, NULL, NULL, c->zLU)) return -1;
-    if (lu_factor(NZ, c->zLU, c->zpiv)) { c->zlu_ok = 0; return -1; }
-    if (splu_build(c, (SpLU *)c->zsp, NZ, c->zLU)) { c->zlu_ok = 0; return -1; }
+    SpLU *S = (SpLU *)c->zsp;
+    double *nz = c->jnz + jacx_nnz(0) + jacx_nnz(1) + jacx_nnz(2);   /* d res / d z in call_jacx's buffer */
+    c->zlu_ok = 0;
+    if (S->ok) {      /* numbers only, in the kept order */
+        double *out[4] = {NULL, NULL, NULL, NULL};
+        out[3] = nz;
+        if (call6(c, F_JACX, x, z, t, out[0], out[1], out[2], out[3])) return -1;
+        if (splu_refactor(S, nz) == 0) { c->zlu_ok = 1; c->n_zlu++; return 0; }
+        S->ok = 0;
+    }
+    /* a new row order from a dense factorization of A Q with partial pivoting */
+    if (call_jacx(c, x, z, t, NULL, NULL, NULL, c->C)) return -1;
+    {
+        int j;
+        for (j = 0; j < NZ; j++) memcpy(c->zLU + (size_t)j * NZ, c->C + (size_t)vlvl_zcol[j] * NZ, sizeof(double) * NZ);
+    }
+    if (lu_factor(NZ, c->zLU, c->zpiv)) return -1;
+    if (splu_symbolic(c, S, c->zpiv, vlvl_jacx_sparsity_out(3))) return -1;
+    if (splu_refactor(S, nz)) { S->ok = 0; return -1; }
     c->zlu_ok = 1;
     c->n_zlu++;
+    c->n_zlu_dense++;
 #else
     (void)c; (void)x; (void)z; (void)t;
 #endif
     return 0;
 }
 
+#ifndef ZLU_RATE
+#define ZLU_RATE 0.25
+#endif
+#ifndef ZTOL
+#define ZTOL 1e-12
+#endif
 static int solve_z(Inst *c, const double *x, double *z, double t) {
 #if NZ > 0
-    int it, i, fresh = 0, refreshes = 0;  /* fresh: the LU was computed at this point in this iteration */
-    double R[NZ];
+    int it, i, refreshes = 0;
+    double R[NZ], D[NZ], Rt[NZ];
     double nr_prev = INFINITY, nd_prev = INFINITY, nd = INFINITY;
     for (it = 0; it < 80; it++) {
         double nr = 0.0;
-        nd = 0.0;
+        int fresh = 0;      /* the LU was computed at this z */
         c->n_zit++;
         if (call6(c, F_RES, x, z, t, R, NULL, NULL, NULL)) return -1;
-        for (i = 0; i < NZ; i++) nr = fmax(nr, fabs(R[i]));
+        for (i = 0; i < NZ; i++) { double a = fabs(R[i]); if (a > nr) nr = a; }
         if (!isfinite(nr)) return -1;
-        if (!c->zlu_ok) {
-            if (zlu_refresh(c, x, z, t)) return -1;
-            fresh = 1;
-            refreshes++;
+        for (;;) {
+            if (!c->zlu_ok) {
+                if (refreshes++ > 2 || zlu_refresh(c, x, z, t)) return -1;
+                fresh = 1;
+            }
+            for (i = 0; i < NZ; i++) D[i] = -R[i];
+            splu_solve((const SpLU *)c->zsp, D, Rt);
+            nd = 0.0;
+            for (i = 0; i < NZ; i++) { double a = fabs(D[i]) / (1.0 + fabs(z[i])); if (a > nd) nd = a; }
+            /* a stale factorization that does not contract (or diverges): refactorize at this z and
+             * solve again with the same residual */
+            if (!fresh && (!isfinite(nd) || (it > 0 && nd > ZLU_RATE * nd_prev && nd > 1e-12))) {
+                c->zlu_ok = 0;
+                continue;
+            }
+            break;
         }
-        for (i = 0; i < NZ; i++) R[i] = -R[i];
-        splu_solve((const SpLU *)c->zsp, c->zpiv, R);
-        for (i = 0; i < NZ; i++) nd = fmax(nd, fabs(R[i]) / (1.0 + fabs(z[i])));
-        if (!isfinite(nd)) { c->zlu_ok = 0; if (refreshes > 2) return -1; continue; }
-        /* a stale factorization that does not contract (or diverges): refactorize at this point and
-         * redo the step */
-        if (!fresh && it > 0 && nd > 0.25 * nd_prev && nd > 1e-12) {
-            c->zlu_ok = 0;
-            if (refreshes > 2) return -1;
-            nd_prev = INFINITY;
-            continue;
-        }
-        for (i = 0; i < NZ; i++) z[i] += R[i];
-        if (nd <= 1e-12 || (nr <= 1e-14 && nd <= 1e-9)) return 0;
+        if (!isfinite(nd)) return -1;
+        for (i = 0; i < NZ; i++) z[i] += D[i];
+        if (nd <= ZTOL || (nr <= 1e-14 && nd <= 1e-9)) return 0;
+        /* the error left after this step, from the contraction rate (Hairer & Wanner IV.8) */
+        if (it > 0 && nd < nd_prev && nd * nd / (nd_prev - nd) <= ZTOL) return 0;
         /* rounding floor: the residual no longer decreases and the step is already tiny */
         if (nd <= 1e-9 && nr >= 0.5 * nr_prev) return 0;
         nr_prev = nr;
         nd_prev = nd;
-        fresh = 0;
     }
     return nd <= 1e-8 ? 0 : -1;
 #else
@@ -269,12 +342,17 @@ static int solve_z(Inst *c, const double *x, double *z, double t) {
 #endif
 }
 
+/* right-hand side f(x, t) with z solved (z is the warm start and the result) */
+static int rhs_z(Inst *c, const double *x, double t, double *z, double *xdot) {
+    c->n_rhs++;
+    if (solve_z(c, x, z, t)) return -1;
+    if (call6(c, F_DERIV, x, z, t, xdot, NULL, NULL, NULL)) return -1;
+    return 0;
+}
+
 /* right-hand side f(x, t) with z solved (z warm-started from c->z and updated) */
 static int rhs(Inst *c, const double *x, double t, double *xdot) {
-    c->n_rhs++;
-    if (solve_z(c, x, c->z, t)) return -1;
-    if (call6(c, F_DERIV, x, c->z, t, xdot, NULL, NULL, NULL)) return -1;
-    return 0;
+    return rhs_z(c, x, t, c->z, xdot);
 }
 
 /* total Jacobian d xdot / d x (nx x nx, column-major) with z eliminated; z must be consistent */
@@ -529,7 +607,7 @@ static void set_defaults(Inst *c) {
     for (i = 0; i < NDV; i++) c->d[i] = vlvl_dv_start[i];
     c->t = 0.0; c->t_start = 0.0; c->t_stop = 0.0; c->stop_defined = 0;
     c->tol = VLVL_DEFAULT_TOL; c->tol_defined = 0;
-    c->dirty = 1; c->y_dirty = 1; c->h = 0.0; c->jac_kept = 0; c->zlu_ok = 0; c->n_zlu = 0; c->n_zit = 0; c->M_h = 0.0; c->p_changed = 0; c->u_changed = 0;
+    c->dirty = 1; c->y_dirty = 1; c->h = 0.0; c->jac_kept = 0; c->zlu_ok = 0; c->n_zlu = 0; c->n_zlu_dense = 0; c->n_zit = 0; c->M_h = 0.0; c->p_changed = 0; c->u_changed = 0;
     c->next_event_defined = 0;
     c->n_events = c->n_steps = c->n_rejected = c->n_newton_fail = c->n_rhs = c->n_jac = 0;
     c->state = ST_INSTANTIATED;
@@ -837,14 +915,13 @@ static int method_step(Inst *c, double t, const double *x0, const double *f0, do
     const int n = NX, N = 3 * NX;
     double *Z = c->vec3, *W = c->vec3 + N, *F = c->vec3 + 2 * N;
     double e[NX], y[NX], cont[NX], r1[NX], r2[NX], r3[NX];
-    double z_save[MAX1(NZ)];
+    double *zs = c->zs;   /* each stage's z: its own warm start from one Newton iteration to the next */
     const double kappa = fmax(10 * 2.2e-16 / rtol, fmin(0.03, sqrt(rtol)));
     const double *E1 = c->A, *Er = c->M3, *Ei = c->M3 + (size_t)NX * NX;
     const int *piv1 = c->piv + MAX1(NZ);
     double prev = 0.0;
     int i, j, k, it, ok = 0;
     *rate = 0.0;
-    memcpy(z_save, c->z, sizeof z_save);
     for (i = 0; i < 3; i++)
         for (k = 0; k < n; k++) Z[i * n + k] = RAD_C[i] * h * f0[k];
     for (i = 0; i < 3; i++)
@@ -853,8 +930,11 @@ static int method_step(Inst *c, double t, const double *x0, const double *f0, do
     for (it = 0; it < 10; it++) {
         double nd, s2 = 0.0;
         for (i = 0; i < 3; i++) {
+            double *zi = zs + (size_t)i * MAX1(NZ);
+            /* first iteration: from the step start, then from the previous stage's solution */
+            if (it == 0) memcpy(zi, i == 0 ? c->z : zi - MAX1(NZ), sizeof(double) * MAX1(NZ));
             for (k = 0; k < n; k++) y[k] = x0[k] + Z[i * n + k];
-            if (rhs(c, y, t + RAD_C[i] * h, F + i * n)) goto fail;
+            if (rhs_z(c, y, t + RAD_C[i] * h, zi, F + i * n)) goto fail;
         }
         for (k = 0; k < n; k++) {
             double g1 = RAD_TI[0][0] * F[k] + RAD_TI[0][1] * F[n + k] + RAD_TI[0][2] * F[2 * n + k];
@@ -894,7 +974,12 @@ static int method_step(Inst *c, double t, const double *x0, const double *f0, do
     }
     if (!ok) goto fail;
     for (k = 0; k < n; k++) x1[k] = x0[k] + Z[2 * n + k];
-    if (rhs(c, x1, t + h, f1)) goto fail;
+    {   /* the step end is the last collocation point: z from there (c->z keeps the step start's) */
+        double zend[MAX1(NZ)];
+        memcpy(zend, zs + 2 * (size_t)MAX1(NZ), sizeof zend);
+        if (rhs_z(c, x1, t + h, zend, f1)) goto fail;
+        memcpy(zs + 2 * (size_t)MAX1(NZ), zend, sizeof zend);
+    }
     /* E^-1 v with E = I - h/gamma J equals (gamma/h) E1^-1 v */
     for (k = 0; k < n; k++) {
         cont[k] = (RAD_DD[0] * Z[k] + RAD_DD[1] * Z[n + k] + RAD_DD[2] * Z[2 * n + k]) / RAD_GAM;
@@ -910,11 +995,10 @@ static int method_step(Inst *c, double t, const double *x0, const double *f0, do
             lu_solve(n, E1, piv1, e);
             *err = wrms(e, x0, x1, rtol, atol);
         }
-        if (rhs(c, x1, t + h, f1)) goto fail;   /* z at the step end again */
     }
+    memcpy(c->z, zs + 2 * (size_t)MAX1(NZ), sizeof(double) * MAX1(NZ));   /* z at the step end */
     return 0;
 fail:
-    memcpy(c->z, z_save, sizeof z_save);
     return -1;
 #else
     (void)c; (void)t; (void)x0; (void)f0; (void)h; (void)x1; (void)f1; (void)rtol; (void)atol; (void)careful;
@@ -935,12 +1019,16 @@ static int method_step(Inst *c, double t, const double *x0, const double *f0, do
 }
 #endif
 
-/* indicators at (t, x) with the current d (z solved) */
-static int indicators_at(Inst *c, double t, const double *x, double *g) {
+/* indicators at (t, x) with the current d (z solved, warm-started from and written to z) */
+static int indicators_at_z(Inst *c, double t, const double *x, double *z, double *g) {
     double *w = c->vec;
-    if (solve_z(c, x, c->z, t)) return -1;
-    if (call6(c, F_WFULL, x, c->z, t, w, NULL, NULL, NULL)) return -1;
+    if (solve_z(c, x, z, t)) return -1;
+    if (call6(c, F_WFULL, x, z, t, w, NULL, NULL, NULL)) return -1;
     return call5(c, F_IND, w, c->d, t, g, NULL, NULL, NULL);
+}
+
+static int indicators_at(Inst *c, double t, const double *x, double *g) {
+    return indicators_at_z(c, t, x, c->z, g);
 }
 
 /* relations whose value at indicator values g differs from the current one (with hysteresis) */
@@ -1028,14 +1116,13 @@ static fmi2Status do_step(Inst *c, double t_end) {
 #if VLVL_RADAU
             if (!nch) {   /* a pair of crossings inside the step: check the collocation points too */
                 int st, k2;
-                for (st = 0; st < 2 && !nch; st++) {
+                for (st = 0; st < 2 && !nch; st++) {   /* z from the stage's own solution */
                     for (k2 = 0; k2 < NX; k2++) xs[k2] = c->x[k2] + c->vec3[st * NX + k2];
-                    if (indicators_at(c, c->t + RAD_C[st] * h, xs, g1))
+                    if (indicators_at_z(c, c->t + RAD_C[st] * h, xs, c->zs + (size_t)st * MAX1(NZ), g1))
                         return ERR(c, "t = %.17g: indicator evaluation failed", c->t);
                     nch = changed_relations(c, g1, forced);
                     if (nch) hb = RAD_C[st] * h;
                 }
-                if (!nch) solve_z(c, x1, c->z, c->t + h);   /* z back at the step end */
             }
 #endif
             if (nch) {
@@ -1140,51 +1227,100 @@ static void *zalloc(Inst *c, size_t n, size_t sz) {
     return c->cb.allocateMemory(n ? n : 1, sz);
 }
 
-/* compress the dense factors of lu_factor into S (arrays grown with the importer's allocator) */
-static int splu_build(Inst *c, SpLU *S, int n, const double *A) {
-    int i, j, nl = 0, nu = 0, need;
-    for (j = 0; j < n; j++)
-        for (i = 0; i < n; i++) {
-            if (A[i + j * n] == 0.0) continue;
-            if (i > j) nl++;
-            else if (i < j) nu++;
+/* grow an int and a double array to at least need entries (importer's allocator, contents kept) */
+static int grow(Inst *c, int **ip, double **dp, int *cap, int need) {
+    int *ni;
+    double *nd;
+    if (need <= *cap) return 0;
+    need = need + need / 2 + 16;
+    ni = (int *)zalloc(c, (size_t)need, sizeof(int));
+    nd = (double *)zalloc(c, (size_t)need, sizeof(double));
+    if (!ni || !nd) {
+        if (ni) c->cb.freeMemory(ni);
+        if (nd) c->cb.freeMemory(nd);
+        return -1;
+    }
+    if (*cap) {
+        memcpy(ni, *ip, sizeof(int) * (size_t)*cap);
+        memcpy(nd, *dp, sizeof(double) * (size_t)*cap);
+        c->cb.freeMemory(*ip);
+        c->cb.freeMemory(*dp);
+    }
+    *ip = ni;
+    *dp = nd;
+    *cap = need;
+    return 0;
+}
+
+/* Symbolic part of SpLU for the row order of lu_factor's pivots piv and the CasADi sparsity sp of A
+ * ([nrow, ncol, colind, row], or [nrow, ncol, 1] if dense): row i of L and U is the pattern of row
+ * perm[i] of A merged with the U rows of the L entries it meets, in ascending order. */
+static int splu_symbolic(Inst *c, SpLU *S, const int *piv, const casadi_int *sp) {
+    int n = (int)sp[0], i, j, k, q, nl = 0, nu = 0;
+    int dense = sp[2] == 1;
+    const casadi_int *colind = sp + 2, *row = sp + 3 + n;
+    char *mark;
+    S->ok = 0;
+    if (!S->perm) {
+        int nnz = dense ? n * n : (int)colind[n];
+        S->n = n;
+        S->perm = (int *)zalloc(c, (size_t)n, sizeof(int));
+        S->arp = (int *)zalloc(c, (size_t)n + 1, sizeof(int));
+        S->arj = (int *)zalloc(c, (size_t)nnz, sizeof(int));
+        S->arq = (int *)zalloc(c, (size_t)nnz, sizeof(int));
+        S->lp = (int *)zalloc(c, (size_t)n + 1, sizeof(int));
+        S->up = (int *)zalloc(c, (size_t)n + 1, sizeof(int));
+        S->udi = (double *)zalloc(c, (size_t)n, sizeof(double));
+        S->w = (double *)zalloc(c, (size_t)n, sizeof(double));
+        S->cqi = (int *)zalloc(c, (size_t)n, sizeof(int));
+        if (!S->perm || !S->arp || !S->arj || !S->arq || !S->lp || !S->up || !S->udi || !S->w || !S->cqi) return -1;
+        for (j = 0; j < n; j++) S->cqi[vlvl_zcol[j]] = j;
+        /* A by rows */
+        for (i = 0; i <= n; i++) S->arp[i] = 0;
+        for (j = 0; j < n; j++)
+            for (q = dense ? 0 : (int)colind[j]; q < (dense ? n : (int)colind[j + 1]); q++)
+                S->arp[(dense ? q : (int)row[q]) + 1]++;
+        for (i = 0; i < n; i++) S->arp[i + 1] += S->arp[i];
+        for (i = 0; i < n; i++) S->w[i] = 0.0;
+        {
+            int *fill = S->perm;   /* scratch for now */
+            for (i = 0; i < n; i++) fill[i] = S->arp[i];
+            for (j = 0; j < n; j++)
+                for (q = dense ? 0 : (int)colind[j]; q < (dense ? n : (int)colind[j + 1]); q++) {
+                    int r = dense ? q : (int)row[q];
+                    S->arj[fill[r]] = S->cqi[j];
+                    S->arq[fill[r]] = dense ? r + j * n : q;
+                    fill[r]++;
+                }
         }
-    need = nl > nu ? nl : nu;
-    if (!S->lp) {
-        S->lp = (int *)zalloc(c, (size_t)(n + 1), sizeof(int));
-        S->up = (int *)zalloc(c, (size_t)(n + 1), sizeof(int));
-        S->ud = (double *)zalloc(c, (size_t)MAX1(n), sizeof(double));
-        if (!S->lp || !S->up || !S->ud) return -1;
     }
-    if (need > S->cap) {
-        fmi2CallbackFreeMemory fr = c->cb.freeMemory;
-        if (S->li) fr(S->li);
-        if (S->lx) fr(S->lx);
-        if (S->ui) fr(S->ui);
-        if (S->ux) fr(S->ux);
-        S->cap = need + n;
-        S->li = (int *)zalloc(c, (size_t)S->cap, sizeof(int));
-        S->lx = (double *)zalloc(c, (size_t)S->cap, sizeof(double));
-        S->ui = (int *)zalloc(c, (size_t)S->cap, sizeof(int));
-        S->ux = (double *)zalloc(c, (size_t)S->cap, sizeof(double));
-        if (!S->li || !S->lx || !S->ui || !S->ux) { S->cap = 0; return -1; }
-    }
-    S->n = n;
-    nl = 0;
-    for (j = 0; j < n; j++) {            /* L by columns */
-        S->lp[j] = nl;
-        for (i = j + 1; i < n; i++)
-            if (A[i + j * n] != 0.0) { S->li[nl] = i; S->lx[nl] = A[i + j * n]; nl++; }
+    for (i = 0; i < n; i++) S->perm[i] = i;
+    for (k = 0; k < n; k++)
+        if (piv[k] != k) { int tmp = S->perm[k]; S->perm[k] = S->perm[piv[k]]; S->perm[piv[k]] = tmp; }
+    mark = (char *)zalloc(c, (size_t)n, 1);
+    if (!mark) return -1;
+    for (i = 0; i < n; i++) {
+        int r = S->perm[i];
+        memset(mark, 0, (size_t)n);
+        for (q = S->arp[r]; q < S->arp[r + 1]; q++) mark[S->arj[q]] = 1;
+        S->lp[i] = nl;
+        for (k = 0; k < i; k++) {
+            if (!mark[k]) continue;
+            if (grow(c, &S->lj, &S->lx, &S->lcap, nl + 1)) { c->cb.freeMemory(mark); return -1; }
+            S->lj[nl++] = k;
+            for (q = S->up[k]; q < S->up[k + 1]; q++) mark[S->uj[q]] = 1;
+        }
+        S->up[i] = nu;
+        for (j = i + 1; j < n; j++) {
+            if (!mark[j]) continue;
+            if (grow(c, &S->uj, &S->ux, &S->ucap, nu + 1)) { c->cb.freeMemory(mark); return -1; }
+            S->uj[nu++] = j;
+        }
+        S->up[i + 1] = nu;
     }
     S->lp[n] = nl;
-    nu = 0;
-    for (i = 0; i < n; i++) {            /* U by rows */
-        S->up[i] = nu;
-        S->ud[i] = A[i + i * n];
-        for (j = i + 1; j < n; j++)
-            if (A[i + j * n] != 0.0) { S->ui[nu] = j; S->ux[nu] = A[i + j * n]; nu++; }
-    }
-    S->up[n] = nu;
+    c->cb.freeMemory(mark);
+    S->ok = 1;
     return 0;
 }
 
@@ -1203,13 +1339,10 @@ static void free_instance(Inst *c) {
     if (c->zpiv) fr(c->zpiv);
     if (c->zsp) {
         SpLU *S = (SpLU *)c->zsp;
-        if (S->lp) fr(S->lp);
-        if (S->up) fr(S->up);
-        if (S->ud) fr(S->ud);
-        if (S->li) fr(S->li);
-        if (S->lx) fr(S->lx);
-        if (S->ui) fr(S->ui);
-        if (S->ux) fr(S->ux);
+        void *arrs[] = {S->perm, S->cqi, S->arp, S->arj, S->arq, S->lp, S->lj, S->up, S->uj, S->lx, S->ux, S->udi, S->w};
+        size_t a;
+        for (a = 0; a < sizeof arrs / sizeof arrs[0]; a++)
+            if (arrs[a]) fr(arrs[a]);
         fr(S);
     }
     if (c->J) fr(c->J);
@@ -1346,8 +1479,9 @@ fmi2Status fmi2Terminate(fmi2Component comp) {
     Inst *c = (Inst *)comp;
     if (!c) return fmi2Error;
     logmsg(c, fmi2OK, "logAll", "fmi2Terminate at t = %.17g: %ld events, %ld steps, %ld rejected "
-           "(%ld by Newton), %ld right-hand sides, %ld Jacobians, %ld factorizations of d res/dz, %ld Newton iterations on z", c->t,
-           c->n_events, c->n_steps, c->n_rejected, c->n_newton_fail, c->n_rhs, c->n_jac, c->n_zlu, c->n_zit);
+           "(%ld by Newton), %ld right-hand sides, %ld Jacobians, %ld factorizations of d res/dz (%ld with a new "
+           "pivot order), %ld Newton iterations on z", c->t, c->n_events, c->n_steps, c->n_rejected,
+           c->n_newton_fail, c->n_rhs, c->n_jac, c->n_zlu, c->n_zlu_dense, c->n_zit);
     c->state = ST_TERMINATED;
     return fmi2OK;
 }

@@ -2,8 +2,10 @@
 
 For each model the same run (same parameters, end time and output grid) is done three ways:
 
-* ``simulate``: ``model.simulate(t_end, dt_out)`` (IDAS, vlvl's event loop; rtol 1e-8 default),
-* ``fmu cs``:   ``fmpy.simulate_fmu`` of the CS FMU (embedded TR-BDF2, one ``fmi2DoStep`` per output
+* ``simulate``: ``model.simulate(t_end, dt_out)`` (IDAS, vlvl's event loop; rtol 1e-8 default) of the
+  model compiled as ``vl.compile`` does by default (CasADi VM); with ``--codegen`` also of the model
+  compiled to C (``codegen="wait"``), column ``sim cg``,
+* ``fmu cs``:   ``fmpy.simulate_fmu`` of the CS FMU (embedded Radau IIA, one ``fmi2DoStep`` per output
   interval, tolerance ``--tol``),
 * ``fmu me``:   ``fmpy.simulate_fmu`` of the ME FMU with fmpy's CVODE (tolerance ``--tol``).
 
@@ -22,11 +24,15 @@ Usage::
 ``callisto``: the CALLISTO vehicle (free 6-DOF body, LOX and LH2 tanks with one slosh pendulum each,
 drained by the thrust; 23 states, 143 implicit algebraic unknowns in the FMU) for 5 s under constant
 inputs (thrust 40 kN with a small lateral component), the case whose CS FMU was 34-72x slower than
-simulate before the kept, sparse factorization of the algebraic Newton (goal: ratio <= 1).
+simulate before the sparse factorization of the algebraic Newton (goal: ratio <= 1).
+
+The last line of the output, ``FIGURES {json}``, carries the same numbers for
+``scripts/performance_report.py``.
 """
 from __future__ import annotations
 
 import argparse
+import json
 import os
 import sys
 import tempfile
@@ -102,7 +108,10 @@ def main(argv=None):
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--tol", type=float, default=1e-8, help="FMU integrator relative tolerance")
     ap.add_argument("--models", default="bouncing-mass,oscillator,chain,callisto")
+    ap.add_argument("--kinds", default="cs,me", help="FMU interfaces to measure (default cs,me)")
+    ap.add_argument("--codegen", action="store_true", help="also time simulate() of the model compiled to C")
     args = ap.parse_args(argv)
+    kinds = [k for k in args.kinds.split(",") if k in ("cs", "me")]
     warnings.simplefilter("ignore")
     import vlvl as vl
     from fmpy import extract, simulate_fmu
@@ -120,7 +129,7 @@ def main(argv=None):
         m = vl.compile(build())
         t_compile = time.perf_counter() - t0
         line = {"model": name, "states": len(m.states()), "compile": t_compile}
-        for kind in ("cs", "me"):
+        for kind in kinds:
             t0 = time.perf_counter()
             path = export_fmu(m, os.path.join(tmp, f"{name}_{kind}.fmu"), kind=kind, stop_time=t_end)
             line[f"export {kind}"] = time.perf_counter() - t0
@@ -135,17 +144,34 @@ def main(argv=None):
             t_fmu, r = _best(run, args.repeat)
             line[f"fmu {kind}"] = t_fmu
             line[f"err {kind}"] = _err(r, res, names)
+        if args.codegen:
+            mc = vl.compile(build(), codegen="wait")
+            mc.simulate(t_end, dt, inputs=sim_inputs)
+            line["sim cg"], _ = _best(lambda: mc.simulate(t_end, dt, event_rows=False, inputs=sim_inputs),
+                                      args.repeat)
         rows.append(line)
     print(f"\nFMU benchmark (fmpy, FMU tolerance {args.tol:g}; wall times are the best of {args.repeat})\n")
-    hdr = (f"{'model':<15}{'states':>7}{'simulate':>10}{'fmu cs':>10}{'cs/sim':>8}{'err cs':>10}"
-           f"{'fmu me':>10}{'me/sim':>8}{'err me':>10}{'export cs':>11}{'export me':>11}")
+
+    def cell(ln, key, fmt):
+        return fmt(ln[key]) if key in ln else "-"
+
+    cols = [("model", 15, lambda ln: f"{ln['model']:<15}"), ("states", 7, lambda ln: f"{ln['states']:>7}"),
+            ("simulate", 10, lambda ln: f"{ln['simulate']:>9.3f}s")]
+    if args.codegen:
+        cols.append(("sim cg", 10, lambda ln: f"{ln['sim cg']:>9.3f}s"))
+    for kind in kinds:
+        cols += [(f"fmu {kind}", 10, lambda ln, k=kind: cell(ln, f"fmu {k}", lambda v: f"{v:>9.3f}s")),
+                 (f"{kind}/sim", 8, lambda ln, k=kind: f"{ln[f'fmu {k}'] / ln['simulate']:>8.2f}")]
+        if args.codegen:
+            cols.append((f"{kind}/cg", 8, lambda ln, k=kind: f"{ln[f'fmu {k}'] / ln['sim cg']:>8.2f}"))
+        cols += [(f"err {kind}", 10, lambda ln, k=kind: f"{ln[f'err {k}']:>10.1e}"),
+                 (f"export {kind}", 11, lambda ln, k=kind: f"{ln[f'export {k}']:>10.2f}s")]
+    hdr = "".join(f"{c[0]:<{c[1]}}" if i == 0 else f"{c[0]:>{c[1]}}" for i, c in enumerate(cols))
     print(hdr)
     print("-" * len(hdr))
     for ln in rows:
-        print(f"{ln['model']:<15}{ln['states']:>7}{ln['simulate']:>9.3f}s{ln['fmu cs']:>9.3f}s"
-              f"{ln['fmu cs'] / ln['simulate']:>8.2f}{ln['err cs']:>10.1e}{ln['fmu me']:>9.3f}s"
-              f"{ln['fmu me'] / ln['simulate']:>8.2f}{ln['err me']:>10.1e}{ln['export cs']:>10.2f}s"
-              f"{ln['export me']:>10.2f}s")
+        print("".join(f(ln) for _n, _w, f in cols))
+    print("FIGURES " + json.dumps({"tol": args.tol, "repeat": args.repeat, "rows": rows}))
     return 0
 
 

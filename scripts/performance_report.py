@@ -197,6 +197,35 @@ def render(cur, base, limit, env, args, sha_cur, sha_base):
             a(f"Callisto ideal cost ({'codegen' if c['codegen'] else 'plain'}): {c['n_res']} residual x "
               f"{c['t_res'] * 1e6:.1f} us + {c['n_jac']} Jacobian x {c['t_jac'] * 1e6:.1f} us (in-C costs of "
               f"`daeF`/`jacF`) = {_s(c['ideal'])}; simulate {_s(c['wall'])}: ratio {c['ratio']:.1f}x.")
+    fmu = (limit or {}).get("fmu")
+    if fmu:
+        a("")
+        a("## Co-Simulation FMU of Callisto (5 s, 500 communication steps)")
+        a("")
+        a(f"`benchmarks/bench_fmu.py --models callisto --kinds cs --codegen`: the CS FMU (embedded Radau IIA, "
+          f"tolerance {fmu['tol']:g}) under fmpy against `model.simulate()` (rtol 1e-8) of the same model on the "
+          "same grid, compiled as `vl.compile` does by default (CasADi VM) and compiled to C; best of "
+          f"{fmu['repeat']}. The error is the largest deviation from `simulate` on the grid, relative to each "
+          "signal's maximum.")
+        a("")
+        a("| figure | value |")
+        a("|---|---:|")
+        for r in fmu["rows"]:
+            a(f"| simulate (default, VM) | {_s(r['simulate'])} |")
+            if "sim cg" in r:
+                a(f"| simulate (codegen) | {_s(r['sim cg'])} |")
+            a(f"| CS FMU under fmpy | {_s(r['fmu cs'])} |")
+            a(f"| CS FMU / simulate (goal <= 1.0) | {r['fmu cs'] / r['simulate']:.2f} |")
+            if "sim cg" in r:
+                a(f"| CS FMU / simulate with codegen | {r['fmu cs'] / r['sim cg']:.2f} |")
+            a(f"| largest relative deviation from simulate | {r['err cs']:.1e} |")
+            a(f"| export (code generation and gcc) | {_s(r['export cs'])} |")
+        a("")
+        a("Inside the FMU the time is the Newton on the 143 implicit algebraic unknowns at every right-hand "
+          "side: residual evaluations and solves with a sparse LU of d res / d z that is refactorized "
+          "numerically in a kept pivot order (columns in a COLAMD order chosen at export, 1,125 nonzeros "
+          "in L and U). Before that LU the same run took 34-72x `simulate` (dense factorization), then "
+          "1.26-1.78x (sparse solves of a dense factorization, one z shared by the Radau stages).")
     a("")
     a("## How it is measured")
     a("")
@@ -269,6 +298,7 @@ def main(argv=None):
     ap.add_argument("--chain", default="2,4,8,16,32")
     ap.add_argument("--out", default=os.path.join(ROOT, "docs", "performance.md"))
     ap.add_argument("--json", default=None)
+    ap.add_argument("--no-fmu", action="store_true", help="skip the Callisto CS FMU (bench_fmu.py)")
     args = ap.parse_args(argv)
     env = machine()
     only = "callisto,table,events" + ("" if args.no_cold else ",cold")
@@ -299,6 +329,10 @@ def main(argv=None):
         limit = json.load(fh)
     import shutil
     shutil.rmtree(tmp, ignore_errors=True)
+    if not args.no_fmu:      # after the others: the FMU export runs gcc on 1.3 MB of generated C
+        print("measuring the Callisto CS FMU ...", flush=True)
+        limit["fmu"] = _parse(_run(ROOT, [os.path.join(ROOT, "benchmarks", "bench_fmu.py"), "--models", "callisto",
+                                          "--kinds", "cs", "--codegen", "--repeat", str(args.repeat)]))
     text = render(cur, base, limit, env, args, sha_cur, sha_base)
     with open(args.out, "w") as fh:
         fh.write(text)

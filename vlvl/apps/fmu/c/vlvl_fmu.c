@@ -53,6 +53,10 @@ typedef struct {
     int *zpiv;
     void *zsp;              /* SpLU of zLU */
     double zs[3 * MAX1(NZ)];  /* CS (Radau): z at the collocation points of the current step */
+    double G[MAX1(NZ * NX)];  /* CS: (d res / d z)^-1 d res / d x at the point of the kept Jacobian, */
+    int gp[NX + 1], gi[MAX1(NZ * NX)];   /* ... its nonzeros by columns (values in G, packed) */
+    double *fzv;              /* CS: nonzeros of d xdot / d z there (sparsity vlvl_jacx_sparsity_out(1)) */
+    double zsv[3 * MAX1(NZ)]; /* CS (Radau): -(d res / d z)^-1 res at each collocation point */
     int zlu_ok;
     long n_zlu, n_zlu_dense, n_zit;
     double h;               /* CS: current internal step */
@@ -260,15 +264,13 @@ static void splu_solve(const SpLU *S, double *b, double *tmp) {
  * Jacobian and SpLU's numeric refactorization (about 45 us on Callisto, against 4.5 us for an
  * iteration); the iteration stops when the step, or the error left after it estimated from the
  * contraction rate, is below ZTOL relative to 1 + |z|. */
-static int zlu_refresh(Inst *c, const double *x, const double *z, double t) {
+/* LU of d res / d z from its nonzeros, already evaluated at (x, z, t) into call_jacx's buffer */
+static int zlu_factor_nz(Inst *c, const double *x, const double *z, double t) {
 #if NZ > 0
     SpLU *S = (SpLU *)c->zsp;
-    double *nz = c->jnz + jacx_nnz(0) + jacx_nnz(1) + jacx_nnz(2);   /* d res / d z in call_jacx's buffer */
+    double *nz = c->jnz + jacx_nnz(0) + jacx_nnz(1) + jacx_nnz(2);
     c->zlu_ok = 0;
     if (S->ok) {      /* numbers only, in the kept order */
-        double *out[4] = {NULL, NULL, NULL, NULL};
-        out[3] = nz;
-        if (call6(c, F_JACX, x, z, t, out[0], out[1], out[2], out[3])) return -1;
         if (splu_refactor(S, nz) == 0) { c->zlu_ok = 1; c->n_zlu++; return 0; }
         S->ok = 0;
     }
@@ -288,6 +290,15 @@ static int zlu_refresh(Inst *c, const double *x, const double *z, double t) {
     (void)c; (void)x; (void)z; (void)t;
 #endif
     return 0;
+}
+
+static int zlu_refresh(Inst *c, const double *x, const double *z, double t) {
+#if NZ > 0
+    double *nz = c->jnz + jacx_nnz(0) + jacx_nnz(1) + jacx_nnz(2);   /* d res / d z in call_jacx's buffer */
+    c->zlu_ok = 0;
+    if (call6(c, F_JACX, x, z, t, NULL, NULL, NULL, nz)) return -1;
+#endif
+    return zlu_factor_nz(c, x, z, t);
 }
 
 #ifndef ZLU_RATE
@@ -355,26 +366,65 @@ static int rhs(Inst *c, const double *x, double t, double *xdot) {
     return rhs_z(c, x, t, c->z, xdot);
 }
 
-/* total Jacobian d xdot / d x (nx x nx, column-major) with z eliminated; z must be consistent */
+/* total Jacobian d xdot / d x (nx x nx, column-major) with z eliminated; z must be consistent.
+ * Keeps fz = d xdot / d z (c->B, nx x nz), G = (d res / d z)^-1 d res / d x (c->G, nz x nx) and the
+ * LU of d res / d z of this point for the Radau iteration on x and z together. */
 static int jac_total(Inst *c, const double *x, double t, double *J) {
 #if NZ > 0
     int i, j, k;
-    double *Jxz = c->B, *Rx = c->B + MAX1(NX * NZ), *Rz = c->C;
-    if (call_jacx(c, x, c->z, t, J, Jxz, Rx, Rz)) return -1;
-    if (lu_factor(NZ, Rz, c->piv)) return -1;
+    double *Jxz = c->B, *Rx = c->B + MAX1(NX * NZ), *G = c->G;
+    int q = 0;
+    if (call_jacx(c, x, c->z, t, J, Jxz, Rx, NULL)) return -1;
+    memcpy(c->fzv, c->jnz + jacx_nnz(0), sizeof(double) * (size_t)jacx_nnz(1));
+    if (zlu_factor_nz(c, x, c->z, t)) return -1;
     for (j = 0; j < NX; j++) {
-        double col[NZ];
-        for (k = 0; k < NZ; k++) col[k] = Rx[k + j * NZ];
-        lu_solve(NZ, Rz, c->piv, col);
-        for (i = 0; i < NX; i++)
-            for (k = 0; k < NZ; k++) J[i + j * NX] -= Jxz[i + k * NX] * col[k];
+        double col[NZ], tmp[NZ];
+        memcpy(col, Rx + (size_t)j * NZ, sizeof(double) * NZ);
+        splu_solve((const SpLU *)c->zsp, col, tmp);
+        for (i = 0; i < NX; i++) {
+            double acc = 0.0;
+            for (k = 0; k < NZ; k++) acc += Jxz[i + k * NX] * col[k];
+            J[i + j * NX] -= acc;
+        }
+        c->gp[j] = q;
+        for (k = 0; k < NZ; k++)
+            if (col[k] != 0.0) { c->gi[q] = k; G[q] = col[k]; q++; }
     }
+    c->gp[NX] = q;
     return 0;
 #else
     if (NX == 0) return 0;
     return call_jacx(c, x, c->z, t, J, NULL, NULL, NULL);
 #endif
 }
+
+#if NZ > 0
+/* z -= G v (G packed by jac_total) */
+static void g_times_sub(const Inst *c, const double *v, double *z) {
+    int j, q;
+    for (j = 0; j < NX; j++) {
+        const double vj = v[j];
+        if (vj != 0.0)
+            for (q = c->gp[j]; q < c->gp[j + 1]; q++) z[c->gi[q]] -= c->G[q] * vj;
+    }
+}
+
+/* f += fz s (fz: the nonzeros kept by jac_total, CasADi's compressed columns or dense) */
+static void fz_times_add(const Inst *c, const double *s, double *f) {
+    const casadi_int *sp = vlvl_jacx_sparsity_out(1);
+    int j, q;
+    if (sp[2] == 1) {
+        for (j = 0; j < NZ; j++)
+            for (q = 0; q < NX; q++) f[q] += c->fzv[q + j * NX] * s[j];
+        return;
+    }
+    for (j = 0; j < NZ; j++) {
+        const double sj = s[j];
+        if (sj != 0.0)
+            for (q = (int)sp[2 + j]; q < (int)sp[3 + j]; q++) f[sp[3 + NZ + q]] += c->fzv[q] * sj;
+    }
+}
+#endif
 
 static int all_finite(const double *v, int n) {
     int i;
@@ -915,7 +965,7 @@ static int method_step(Inst *c, double t, const double *x0, const double *f0, do
     const int n = NX, N = 3 * NX;
     double *Z = c->vec3, *W = c->vec3 + N, *F = c->vec3 + 2 * N;
     double e[NX], y[NX], cont[NX], r1[NX], r2[NX], r3[NX];
-    double *zs = c->zs;   /* each stage's z: its own warm start from one Newton iteration to the next */
+    double *zs = c->zs;   /* each stage's z, iterated with the stage's x (Newton on the index-1 DAE) */
     const double kappa = fmax(10 * 2.2e-16 / rtol, fmin(0.03, sqrt(rtol)));
     const double *E1 = c->A, *Er = c->M3, *Ei = c->M3 + (size_t)NX * NX;
     const int *piv1 = c->piv + MAX1(NZ);
@@ -928,14 +978,36 @@ static int method_step(Inst *c, double t, const double *x0, const double *f0, do
         for (k = 0; k < n; k++)
             W[i * n + k] = RAD_TI[i][0] * Z[k] + RAD_TI[i][1] * Z[n + k] + RAD_TI[i][2] * Z[2 * n + k];
     for (it = 0; it < 10; it++) {
-        double nd, s2 = 0.0;
+        double nd, s2 = 0.0, zn = 0.0;
         for (i = 0; i < 3; i++) {
             double *zi = zs + (size_t)i * MAX1(NZ);
-            /* first iteration: from the step start, then from the previous stage's solution */
-            if (it == 0) memcpy(zi, i == 0 ? c->z : zi - MAX1(NZ), sizeof(double) * MAX1(NZ));
+            const double ti = t + RAD_C[i] * h;
             for (k = 0; k < n; k++) y[k] = x0[k] + Z[i * n + k];
-            if (rhs_z(c, y, t + RAD_C[i] * h, zi, F + i * n)) goto fail;
+#if NZ > 0
+            {   /* z and x in one iteration: s = -(d res / d z)^-1 res, f + fz s to first order in z */
+                double *si = c->zsv + (size_t)i * NZ, tmp[NZ];
+                if (it == 0) {    /* z at the start moved along the starting Z to first order */
+                    memcpy(zi, c->z, sizeof(double) * NZ);
+                    g_times_sub(c, Z + i * n, zi);
+                }
+                c->n_rhs++;
+                c->n_zit++;
+                if (call6(c, F_RES, y, zi, ti, si, NULL, NULL, NULL)) goto fail;
+                if (call6(c, F_DERIV, y, zi, ti, F + i * n, NULL, NULL, NULL)) goto fail;
+                if (!c->zlu_ok && zlu_refresh(c, y, zi, ti)) goto fail;
+                for (k = 0; k < NZ; k++) si[k] = -si[k];
+                splu_solve((const SpLU *)c->zsp, si, tmp);
+                for (k = 0; k < NZ; k++) {
+                    double a = fabs(si[k]) / (1.0 + fabs(zi[k]));
+                    if (!(a <= zn)) zn = a;        /* NaN propagates */
+                }
+                fz_times_add(c, si, F + i * n);
+            }
+#else
+            if (rhs_z(c, y, ti, zi, F + i * n)) goto fail;
+#endif
         }
+        if (!isfinite(zn)) goto fail;
         for (k = 0; k < n; k++) {
             double g1 = RAD_TI[0][0] * F[k] + RAD_TI[0][1] * F[n + k] + RAD_TI[0][2] * F[2 * n + k];
             double g2 = RAD_TI[1][0] * F[k] + RAD_TI[1][1] * F[n + k] + RAD_TI[1][2] * F[2 * n + k];
@@ -960,6 +1032,17 @@ static int method_step(Inst *c, double t, const double *x0, const double *f0, do
         }
         nd = sqrt(s2 / N);
         if (!isfinite(nd)) goto fail;
+#if NZ > 0
+        /* z += s: the algebraic part of the step. Its first-order change with the new Z (- G dZ) is
+         * left to the next iteration's residual: on Callisto that takes fewer iterations and a
+         * quarter of the work of applying the dense G */
+        for (i = 0; i < 3; i++) {
+            double *zi = zs + (size_t)i * NZ;
+            const double *si = c->zsv + (size_t)i * NZ;
+            for (k = 0; k < NZ; k++) zi[k] += si[k];
+        }
+        if (it == 0 && zn > 1e-9) { prev = nd; continue; }   /* z was far off: no acceptance yet */
+#endif
         if (it > 0) {
             double th = nd / prev;
             if (th >= 0.99 && nd < kappa) { ok = 1; break; }   /* stagnating at round-off */
@@ -1019,16 +1102,17 @@ static int method_step(Inst *c, double t, const double *x0, const double *f0, do
 }
 #endif
 
-/* indicators at (t, x) with the current d (z solved, warm-started from and written to z) */
-static int indicators_at_z(Inst *c, double t, const double *x, double *z, double *g) {
+/* indicators at (t, x) with the current d (z solved, warm-started from and written to c->z) */
+/* indicators at (t, x, z) as given */
+static int indicators_with(Inst *c, double t, const double *x, const double *z, double *g) {
     double *w = c->vec;
-    if (solve_z(c, x, z, t)) return -1;
     if (call6(c, F_WFULL, x, z, t, w, NULL, NULL, NULL)) return -1;
     return call5(c, F_IND, w, c->d, t, g, NULL, NULL, NULL);
 }
 
 static int indicators_at(Inst *c, double t, const double *x, double *g) {
-    return indicators_at_z(c, t, x, c->z, g);
+    if (solve_z(c, x, c->z, t)) return -1;
+    return indicators_with(c, t, x, c->z, g);
 }
 
 /* relations whose value at indicator values g differs from the current one (with hysteresis) */
@@ -1116,9 +1200,9 @@ static fmi2Status do_step(Inst *c, double t_end) {
 #if VLVL_RADAU
             if (!nch) {   /* a pair of crossings inside the step: check the collocation points too */
                 int st, k2;
-                for (st = 0; st < 2 && !nch; st++) {   /* z from the stage's own solution */
+                for (st = 0; st < 2 && !nch; st++) {   /* x and z of the converged collocation point */
                     for (k2 = 0; k2 < NX; k2++) xs[k2] = c->x[k2] + c->vec3[st * NX + k2];
-                    if (indicators_at_z(c, c->t + RAD_C[st] * h, xs, c->zs + (size_t)st * MAX1(NZ), g1))
+                    if (indicators_with(c, c->t + RAD_C[st] * h, xs, c->zs + (size_t)st * MAX1(NZ), g1))
                         return ERR(c, "t = %.17g: indicator evaluation failed", c->t);
                     nch = changed_relations(c, g1, forced);
                     if (nch) hb = RAD_C[st] * h;
@@ -1346,6 +1430,7 @@ static void free_instance(Inst *c) {
         fr(S);
     }
     if (c->J) fr(c->J);
+    if (c->fzv) fr(c->fzv);
     if (c->M3) fr(c->M3);
     if (c->vec3) fr(c->vec3);
     if (c->piv3) fr(c->piv3);
@@ -1424,10 +1509,11 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
     c->zLU = (double *)zalloc(c, (size_t)(MAX1(NZ * NZ)), sizeof(double));
     c->zpiv = (int *)zalloc(c, (size_t)(MAX1(NZ)), sizeof(int));
     c->zsp = zalloc(c, 1, sizeof(SpLU));
+    c->fzv = (double *)zalloc(c, (size_t)MAX1(jacx_nnz(1)), sizeof(double));
     c->vec = (double *)zalloc(c, (size_t)(NW), sizeof(double));
     c->piv = (int *)zalloc(c, (size_t)(MAX1(NZ) + MAX1(NX)), sizeof(int));
     c->jnz = (double *)zalloc(c, (size_t)(jacx_nnz(0) + jacx_nnz(1) + jacx_nnz(2) + jacx_nnz(3)), sizeof(double));
-    if (!c->name || !c->arg || !c->res || !c->iw || !c->rw || !c->A || !c->B || !c->C || !c->J || !c->vec || !c->piv || !c->jnz || !c->M3 || !c->vec3 || !c->piv3 || !c->zLU || !c->zpiv || !c->zsp) {
+    if (!c->name || !c->arg || !c->res || !c->iw || !c->rw || !c->A || !c->B || !c->C || !c->J || !c->vec || !c->piv || !c->jnz || !c->M3 || !c->vec3 || !c->piv3 || !c->zLU || !c->zpiv || !c->zsp || !c->fzv) {
         free_instance(c);
         return NULL;
     }

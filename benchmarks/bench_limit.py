@@ -109,21 +109,23 @@ def bench_chain(n, repeat):
     q_hand = np.asarray(r["xf"])[:n, -1]
     st = integ.stats()
     out["hand_steps"] = int(st.get("nsteps", 0))
-    t0 = time.perf_counter()
-    model = vl.compile(PendulumChain(n))
-    out["compile"] = time.perf_counter() - t0
-    model.simulate(t_end=T_END, dt_out=DT_OUT, rtol=RTOL, atol=ATOL)
-    walls = []
-    for _ in range(repeat):
+    for suffix, tearing in (("", False), ("_torn", True)):
         t0 = time.perf_counter()
-        res = model.simulate(t_end=T_END, dt_out=DT_OUT, rtol=RTOL, atol=ATOL)
-        walls.append(time.perf_counter() - t0)
-    out["vlvl"] = min(walls)
-    out["vlvl_idas"] = res.stats["time_in_idas"]
-    out["vlvl_steps"] = res.stats["steps"]
-    q_vlvl = np.array([res.final(f"joint{i + 1}.phi") for i in range(n)])
-    out["max_angle_difference"] = float(np.max(np.abs(q_vlvl - q_hand)))
-    out["ratio"] = out["vlvl"] / out["hand"]
+        model = vl.compile(PendulumChain(n), tearing=tearing)
+        out["compile" + suffix] = time.perf_counter() - t0
+        model.simulate(t_end=T_END, dt_out=DT_OUT, rtol=RTOL, atol=ATOL)
+        walls = []
+        for _ in range(repeat):
+            t0 = time.perf_counter()
+            res = model.simulate(t_end=T_END, dt_out=DT_OUT, rtol=RTOL, atol=ATOL)
+            walls.append(time.perf_counter() - t0)
+        out["vlvl" + suffix] = min(walls)
+        out["vlvl_idas" + suffix] = res.stats["time_in_idas"]
+        out["vlvl_steps" + suffix] = res.stats["steps"]
+        out["vlvl_implicit" + suffix] = len(model.partition_info(model.default_dummies)["zrem"])
+        q_vlvl = np.array([res.final(f"joint{i + 1}.phi") for i in range(n)])
+        out["max_angle_difference" + suffix] = float(np.max(np.abs(q_vlvl - q_hand)))
+        out["ratio" + suffix] = out["vlvl" + suffix] / out["hand"]
     return out
 
 
@@ -170,10 +172,14 @@ def main(argv=None):
     args = ap.parse_args(argv)
     rows = [bench_chain(int(n), args.repeat) for n in args.n.split(",")]
     print(f"chain of N pendulums, {T_END} s, rtol {RTOL}, atol {ATOL} (min of {args.repeat})")
-    print(f"{'N':>4} {'hand':>10} {'vlvl':>10} {'ratio':>7} {'vlvl IDAS':>10} {'steps h/v':>12} {'|dq| end':>10}")
+    print("vlvl: the default compile; torn: vl.compile(..., tearing=True); z: implicit algebraic unknowns")
+    print(f"{'N':>4} {'hand':>10} {'vlvl':>10} {'ratio':>7} {'vlvl IDAS':>10} {'steps h/v':>12} {'z':>4} "
+          f"{'|dq| end':>10} {'torn':>10} {'ratio':>7} {'steps':>6} {'z':>4} {'|dq| end':>10}")
     for r in rows:
         print(f"{r['n']:>4} {r['hand'] * 1e3:>8.1f}ms {r['vlvl'] * 1e3:>8.1f}ms {r['ratio']:>6.2f}x "
-              f"{r['vlvl_idas'] * 1e3:>8.1f}ms {r['hand_steps']:>5}/{r['vlvl_steps']:<6} {r['max_angle_difference']:>10.2e}")
+              f"{r['vlvl_idas'] * 1e3:>8.1f}ms {r['hand_steps']:>5}/{r['vlvl_steps']:<6} {r['vlvl_implicit']:>4} "
+              f"{r['max_angle_difference']:>10.2e} {r['vlvl_torn'] * 1e3:>8.1f}ms {r['ratio_torn']:>6.2f}x "
+              f"{r['vlvl_steps_torn']:>6} {r['vlvl_implicit_torn']:>4} {r['max_angle_difference_torn']:>10.2e}")
     cal = []
     if not args.no_callisto:
         from vlvl.core.codegen import compiler_available

@@ -70,11 +70,84 @@ def _tarjan(n, succ):
     return out
 
 
-def causalize(res: list, z: list, params: set) -> Causalization:
+def _solvable(e, zk, params, values):
+    """``zk`` from ``e = 0`` if ``e`` is linear in ``zk`` with a coefficient of parameters only that is
+    not zero at the parameters' ``values`` (name -> value; a zero inertia of a point mass, say)."""
+    a = ca.jacobian(e, zk)
+    syms = ca.symvar(a)
+    if not all(s.name() in params for s in syms) or ca.depends_on(a, zk):
+        return None
+    a_num = a if not syms else ca.substitute(a, ca.vertcat(*syms),
+                                             ca.vertcat(*[values.get(s.name(), float("nan")) for s in syms]))
+    v = float(ca.evalf(a_num))
+    if not (abs(v) > 1e-12):
+        return None
+    return ca.substitute(zk - e / a, zk, ca.SX(0.0))
+
+
+def _tear(block, var_of_eq, inc, res, z, zname, solved, params, values):
+    """Tear an algebraic loop: explicit solutions for most of its unknowns given a few tear variables.
+
+    Greedy (Cellier's heuristic): while some equation of the loop has exactly one unknown left that it
+    determines explicitly (linear, coefficient of parameters only, see ``_solvable``), solve it;
+    otherwise declare as tear variable the unknown that appears in most of the unused equations. The
+    unused equations are the loop's residuals in the tear variables (as many as there are tear
+    variables). Returns ``(explicit, tear_vars, residual_eqs)`` or ``None`` when tearing does not
+    shrink the loop by at least half.
+    """
+    bvars = {var_of_eq[i] for i in block}
+    unused = list(block)
+    known, tears, explicit = set(), [], []
+    local: dict[int, ca.SX] = {}
+
+    def current(i):
+        e = res[i]
+        deps = [s for s in ca.symvar(e) if s.name() in zname and
+                (zname[s.name()] in solved or zname[s.name()] in local)]
+        if deps:
+            e = ca.substitute(e, ca.vertcat(*deps),
+                              ca.vertcat(*[local.get(zname[s.name()], solved.get(zname[s.name()])) for s in deps]))
+        return e
+
+    while len(known) < len(bvars):
+        progress = True
+        while progress:
+            progress = False
+            for i in list(unused):
+                left = (inc[i] & bvars) - known
+                if len(left) != 1:
+                    continue
+                k = next(iter(left))
+                expr = _solvable(current(i), z[k], params, values)
+                if expr is None:
+                    continue
+                local[k] = expr
+                explicit.append((k, expr))
+                known.add(k)
+                unused.remove(i)
+                progress = True
+        if len(known) == len(bvars):
+            break
+        count = {}
+        for i in unused:
+            for k in (inc[i] & bvars) - known:
+                count[k] = count.get(k, 0) + 1
+        k = max(sorted(count), key=lambda v: count[v])
+        tears.append(k)
+        known.add(k)
+    if len(unused) != len(tears) or 2 * len(tears) > len(bvars):
+        return None
+    return explicit, tears, unused
+
+
+def causalize(res: list, z: list, params: set, *, tearing: bool = False, values: dict | None = None) -> Causalization:
     """Find explicit solutions of ``res = 0`` for the unknowns ``z`` (lists of scalar SX).
 
     ``params`` holds the names of symbols whose values are constant during a run
-    (parameters); coefficients may depend on them only.
+    (parameters); coefficients may depend on them only. ``tearing``: algebraic loops are torn
+    (``_tear``): their explicitly solvable unknowns are eliminated as well, and only the tear
+    variables and the loop's residual equations stay implicit; a tear step divides only by
+    coefficients that are nonzero at the parameter ``values`` (name -> value).
     """
     zname = {s.name(): k for k, s in enumerate(z)}
     inc = [{zname[s.name()] for s in ca.symvar(e) if s.name() in zname} for e in res]
@@ -101,6 +174,16 @@ def causalize(res: list, z: list, params: set) -> Causalization:
                 expr = ca.substitute(expr, z[k], ca.SX(0.0))
                 solved[k] = expr
                 explicit.append((k, expr))
+                continue
+        if tearing and len(block) > 1:
+            torn = _tear(block, var_of_eq, inc, res, z, zname, solved, params, values or {})
+            if torn is not None:
+                expl, tears, rest = torn
+                for k, expr in expl:
+                    solved[k] = expr
+                    explicit.append((k, expr))
+                rem_eq.extend(rest)
+                rem_z.extend(tears)
                 continue
         for i in block:
             rem_eq.append(i)

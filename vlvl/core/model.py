@@ -178,7 +178,7 @@ class Model:
 
     @classmethod
     def _create(cls, *, name, component, flat, reduced, layout, aliases, input_expr, all_names,
-                var_info, discrete_order, stats, codegen):
+                var_info, discrete_order, stats, codegen, tearing=False):
         self = object.__new__(cls)
         self.name = name
         self.flat = flat
@@ -193,6 +193,7 @@ class Model:
         self._zsolvers = {}
         self.build_counts = {"integrators": 0, "dae_functions": 0, "zsolvers": 0}
         self._codegen = codegen
+        self._tearing = bool(tearing)
         self._component_classes = dict(flat.components)
         presets = getattr(component, "trim_presets", None)
         self._trim_presets = dict(presets()) if callable(presets) else {}
@@ -427,7 +428,8 @@ class Model:
         states, algs = self._partition(dummies)
         z = [L.w[j] for j in algs]
         res = [self._res_expr[i] for i in range(self._res_expr.numel())]
-        cz = causalize(res, z, set(L.p_names))
+        cz = causalize(res, z, set(L.p_names), tearing=getattr(self, "_tearing", False),
+                       values=dict(zip(L.p_names, map(float, L.p_values))))
         src = _vcat([z[k] for k, _ in cz.explicit])
         dst = _vcat([e for _, e in cz.explicit])
         rem_res = _vcat([res[i] for i in cz.remaining_eq])

@@ -57,7 +57,8 @@ def _check_flat_balance(flat):
     check_balance([e.label() for e in flat.equations], [f"{v.name} ({v.component or 'root'})" for v in cont], inc)
 
 
-def compile(component, *, name: str | None = None, codegen: bool = False) -> Model:  # noqa: A001
+def compile(component, *, name: str | None = None, codegen: bool = False,  # noqa: A001
+            tearing: bool = False) -> Model:
     """Compile a component tree into an immutable, reusable :class:`Model`.
 
     Parameters
@@ -73,6 +74,11 @@ def compile(component, *, name: str | None = None, codegen: bool = False) -> Mod
         loaded at once; otherwise the compiler runs in the background and runs
         use the CasADi virtual machine until it is done (``model.refresh_codegen(wait=True)``
         waits). ``"wait"``: compile before the first run.
+    tearing : bool
+        Tear the algebraic loops (see :mod:`vlvl.core.causalize`): their explicitly solvable
+        unknowns leave the implicit system, which keeps only the tear variables and the loops'
+        residual equations (Callisto: 143 implicit algebraic unknowns without, see
+        docs/performance.md for the figures with).
     """
     timings = {}
     t_start = _time.perf_counter()
@@ -165,7 +171,7 @@ def compile(component, *, name: str | None = None, codegen: bool = False) -> Mod
                "alias_removed": aliases.removed_equations,
                "relations": len(flat.relations), "whens": len(flat.whens),
                "differentiated_equations": red.n_differentiated},
-        codegen=codegen)
+        codegen=codegen, tearing=tearing)
     timings["functions"] = _time.perf_counter() - tstage
     timings["total"] = _time.perf_counter() - t_start
     model._timings.update(timings)

@@ -290,7 +290,13 @@ class Simulation:
                                no_ic + (("suppress_algebraic", True),))
         order_key = ("opts_order", self.opts_key)
         if order_key not in model._integrators:
-            model._integrators[order_key] = [self.opts_key, *self.opts_fallbacks]
+            order = [self.opts_key, *self.opts_fallbacks]
+            if getattr(model, "_tearing", False):
+                # a torn model's algebraic unknowns are its tear variables (accelerations, cut forces
+                # of the loops): functions of the states on the solution, kept out of the error test
+                # from the start, as for an index-1 mechanism written by hand
+                order.sort(key=lambda o: not dict(o).get("suppress_algebraic", False))
+            model._integrators[order_key] = order
         self._opts_order = model._integrators[order_key]
         self.cur_chunk = min(16, self.chunk)
         self.input_tol = max(1e-3 * self.rtol, 1e-13)

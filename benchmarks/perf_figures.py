@@ -8,6 +8,8 @@ Figures (each a dict in the JSON output):
 
 * ``callisto_plain`` / ``callisto_codegen``: steady ``simulate()`` of ``callisto-slosh`` (median
   of ``--repeat``), wall inside IDAS calls, real-time factor, solver counters;
+  ``callisto_torn_plain`` / ``callisto_torn_codegen`` (``--only torn``): the same compiled with
+  ``tearing=True``;
 * ``table_vs_callable``: the thrust-like input of a mass-spring-damper as a 3,001-row linear
   table and as a callable (same signal), wall and events of each;
 * ``events_sampled`` / ``events_pwm`` (``benchmarks/event_models.py``, when importable): events
@@ -60,7 +62,7 @@ def _instrument():
     Model._perf_wrapped = True
 
 
-def callisto(codegen, repeat, t_end=None):
+def callisto(codegen, repeat, t_end=None, tearing=False):
     import vlvl as vl
     from vlvl.apps.scenarios import get_scenario
     sc = get_scenario("callisto-slosh")
@@ -68,7 +70,8 @@ def callisto(codegen, repeat, t_end=None):
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         try:
-            model = vl.compile(sc.build(), codegen="wait" if codegen else False)
+            model = vl.compile(sc.build(), codegen="wait" if codegen else False,
+                               **({"tearing": True} if tearing else {}))
         except Exception:      # noqa: BLE001 - the baseline knows only codegen=True (blocking)
             model = vl.compile(sc.build(), codegen=bool(codegen))
         kw = dict(t_end=t_end, dt_out=sc.dt_out, inputs=sc.inputs, params=dict(sc.params) or None)
@@ -186,7 +189,8 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--only", default="callisto,table,events",
-                    help="comma list: callisto (plain and codegen), callisto_plain, table, events, cold")
+                    help="comma list: callisto (plain and codegen), callisto_plain, torn (callisto with "
+                         "tearing, plain and codegen), table, events, cold")
     ap.add_argument("--callisto-t-end", type=float, default=None)
     args = ap.parse_args(argv)
     _instrument()
@@ -198,6 +202,10 @@ def main(argv=None):
         fig["callisto_plain"] = callisto(False, args.repeat, args.callisto_t_end)
         if "callisto" in want and cg.compiler_available():
             fig["callisto_codegen"] = callisto(True, args.repeat, args.callisto_t_end)
+    if "torn" in want:
+        fig["callisto_torn_plain"] = callisto(False, args.repeat, args.callisto_t_end, tearing=True)
+        if cg.compiler_available():
+            fig["callisto_torn_codegen"] = callisto(True, args.repeat, args.callisto_t_end, tearing=True)
     if "table" in want:
         fig["table_vs_callable"] = table_vs_callable(args.repeat)
     if "events" in want:

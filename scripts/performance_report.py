@@ -128,6 +128,21 @@ def render(cur, base, limit, env, args, sha_cur, sha_base):
           "IDAS; compile + first simulate on a cold cache 54 s (gcc 48 s).")
     cp, cb = cur.get("callisto_plain"), base.get("callisto_plain")
     cc, bc = cur.get("callisto_codegen"), base.get("callisto_codegen")
+    tp, tc = cur.get("callisto_torn_plain"), cur.get("callisto_torn_codegen")
+    if tp or tc:
+        a("")
+        a("With tearing (`vl.compile(..., tearing=True)`, opt-in): the algebraic loops are torn, 32 implicit "
+          "unknowns instead of 143, and the tear variables are out of the IDAS error test.")
+        a("")
+        a("| figure | torn plain | torn codegen |")
+        a("|---|---:|---:|")
+        for label, k, f in keys:
+            vals = [(f(src[k]) if src and src.get(k) is not None else "-") for src in (tp, tc)]
+            a(f"| {label} | {vals[0]} | {vals[1]} |")
+        if tc and cc:
+            a("")
+            a(f"Torn codegen / untorn codegen, same run: RTF {tc['rtf']:.1f} against {cc['rtf']:.1f} "
+              f"({cc['wall'] / tc['wall']:.2f}x faster; goal RTF >= 80).")
     if cp and cb:
         a("")
         a(f"Speed-up of the steady run, same process tree and load: plain {cb['wall'] / cp['wall']:.2f}x"
@@ -187,11 +202,14 @@ def render(cur, base, limit, env, args, sha_cur, sha_base):
           "over the grid (only the call timed). vlvl: `World` + N x (`Revolute` + `BodyShape`), steady "
           "`simulate()`. Same tolerances; the final angles agree to the last column.")
         a("")
-        a("| N | hand | vlvl | vlvl / hand | vlvl inside IDAS | steps hand / vlvl | max |dq| at 5 s |")
-        a("|---:|---:|---:|---:|---:|---:|---:|")
+        a("| N | hand | vlvl | vlvl / hand | vlvl inside IDAS | steps hand / vlvl | max |dq| at 5 s | "
+          "torn | torn / hand | torn steps | implicit unknowns plain / torn |")
+        a("|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
         for r in limit.get("chain", []):
+            torn = (f"{_s(r['vlvl_torn'])} | {r['ratio_torn']:.1f}x | {r['vlvl_steps_torn']} | "
+                    f"{r['vlvl_implicit']} / {r['vlvl_implicit_torn']}") if "vlvl_torn" in r else "- | - | - | -"
             a(f"| {r['n']} | {_s(r['hand'])} | {_s(r['vlvl'])} | {r['ratio']:.1f}x | {_s(r['vlvl_idas'])} | "
-              f"{r['hand_steps']} / {r['vlvl_steps']} | {r['max_angle_difference']:.1e} |")
+              f"{r['hand_steps']} / {r['vlvl_steps']} | {r['max_angle_difference']:.1e} | {torn} |")
         for c in limit.get("callisto", []):
             a("")
             a(f"Callisto ideal cost ({'codegen' if c['codegen'] else 'plain'}): {c['n_res']} residual x "
@@ -221,11 +239,14 @@ def render(cur, base, limit, env, args, sha_cur, sha_base):
             a(f"| largest relative deviation from simulate | {r['err cs']:.1e} |")
             a(f"| export (code generation and gcc) | {_s(r['export cs'])} |")
         a("")
-        a("Inside the FMU the time is the Newton on the 143 implicit algebraic unknowns at every right-hand "
-          "side: residual evaluations and solves with a sparse LU of d res / d z that is refactorized "
+        a("Inside the FMU, Radau IIA iterates the states and the 143 implicit algebraic unknowns of each "
+          "collocation point together (Newton on the index-1 DAE: one residual, one solve with a sparse LU "
+          "of d res / d z and the sparse d xdot / d z per stage and iteration); that LU is refactorized "
           "numerically in a kept pivot order (columns in a COLAMD order chosen at export, 1,125 nonzeros "
-          "in L and U). Before that LU the same run took 34-72x `simulate` (dense factorization), then "
-          "1.26-1.78x (sparse solves of a dense factorization, one z shared by the Radau stages).")
+          "in L and U) and re-pivoted when a multiplier exceeds 1e3. Before, the same run took 34-72x "
+          "`simulate` (dense factorization), then 1.26-1.78x (a nested Newton on z at every right-hand side, "
+          "sparse solves of a dense factorization). Of the remaining wall about a third is fmpy's Python "
+          "loop around the 500 `fmi2DoStep` calls.")
     a("")
     a("## How it is measured")
     a("")
@@ -252,8 +273,15 @@ WHERE = [
     "IDASolve: linear-solver setups 22 % (CasADi's sparse QR factorization 13 %, the compiled Jacobian 7 %), "
     "residuals 10 %, solves 5 %; IDAS asks for a new Jacobian about every second step ({jac} setups for "
     "{steps} steps in this run), which neither `cj_scaling` nor CasADi's `csparse` LU (slower than its QR "
-    "here) changes. RTF 80 needs a smaller system (tearing the algebraic loops down to their iteration "
-    "variables), not less Python.",
+    "here) changes. Tearing the loops (`tearing=True`, opt-in) shrinks the implicit system from 143 to 32 "
+    "unknowns and takes callisto-slosh with codegen to the torn figures above; the rest of the way to RTF 80 "
+    "is IDAS's step count (about 13,000 steps for 50 s at rtol 1e-8) and its linear algebra. On the "
+    "pendulum chain tearing (with the tear variables out of the error test) brings the steps near the "
+    "hand-written count, but each step costs more: the torn residual is the substituted expression graph of "
+    "every eliminated unknown, evaluated on the CasADi VM, against the hand-written compact `M(q) a - f`. "
+    "Tearing stays opt-in: its tear variables out of the error test change the default accuracy (the chain's "
+    "global error at rtol 1e-8 grows from about 1e-6 to 5e-6 rad over 2 s) and the suite's reference "
+    "tolerances were set without it.",
     "* **Chunks and restarts**: a chunk is one IDAS call; its point count is a power of two (one cached "
     "integrator per count) and it starts at 16 after events. Any count and no ramp after events cut the "
     "calls on `callisto-slosh` from 120 to 50 but save few steps (IDAS's restart ramp is "
@@ -301,7 +329,7 @@ def main(argv=None):
     ap.add_argument("--no-fmu", action="store_true", help="skip the Callisto CS FMU (bench_fmu.py)")
     args = ap.parse_args(argv)
     env = machine()
-    only = "callisto,table,events" + ("" if args.no_cold else ",cold")
+    only = "callisto,torn,table,events" + ("" if args.no_cold else ",cold")
     sha_cur = subprocess.run(["git", "-C", ROOT, "rev-parse", "--short", "HEAD"], capture_output=True,
                              text=True).stdout.strip() + ("+" if subprocess.run(
                                  ["git", "-C", ROOT, "diff", "--quiet", "HEAD"]).returncode else "")

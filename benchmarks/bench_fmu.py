@@ -110,6 +110,7 @@ def main(argv=None):
     ap.add_argument("--models", default="bouncing-mass,oscillator,chain,callisto")
     ap.add_argument("--kinds", default="cs,me", help="FMU interfaces to measure (default cs,me)")
     ap.add_argument("--codegen", action="store_true", help="also time simulate() of the model compiled to C")
+    ap.add_argument("--tearing", action="store_true", help="compile (and export) with tearing=True")
     args = ap.parse_args(argv)
     kinds = [k for k in args.kinds.split(",") if k in ("cs", "me")]
     warnings.simplefilter("ignore")
@@ -126,7 +127,7 @@ def main(argv=None):
             continue
         build, t_end, dt, names, inputs = models[name]
         t0 = time.perf_counter()
-        m = vl.compile(build())
+        m = vl.compile(build(), tearing=args.tearing)
         t_compile = time.perf_counter() - t0
         line = {"model": name, "states": len(m.states()), "compile": t_compile}
         for kind in kinds:
@@ -145,7 +146,7 @@ def main(argv=None):
             line[f"fmu {kind}"] = t_fmu
             line[f"err {kind}"] = _err(r, res, names)
         if args.codegen:
-            mc = vl.compile(build(), codegen="wait")
+            mc = vl.compile(build(), codegen="wait", tearing=args.tearing)
             mc.simulate(t_end, dt, inputs=sim_inputs)
             line["sim cg"], _ = _best(lambda: mc.simulate(t_end, dt, event_rows=False, inputs=sim_inputs),
                                       args.repeat)

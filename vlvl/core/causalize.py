@@ -70,18 +70,30 @@ def _tarjan(n, succ):
     return out
 
 
-def _solvable(e, zk, params, values):
+def _substituted(e, zname, solved):
+    """``e`` with the unknowns already solved (z index -> expression) substituted."""
+    deps = [s for s in ca.symvar(e) if zname.get(s.name()) in solved]
+    if not deps:
+        return e
+    return ca.substitute(e, ca.vertcat(*deps), ca.vertcat(*[solved[zname[s.name()]] for s in deps]))
+
+
+def _solvable(e, zk, params, values=None):
     """``zk`` from ``e = 0`` if ``e`` is linear in ``zk`` with a coefficient of parameters only that is
-    not zero at the parameters' ``values`` (name -> value; a zero inertia of a point mass, say)."""
+    not zero: structurally, or with ``values`` (name -> value) also at the parameters' values (a zero
+    inertia of a point mass, say). ``None`` otherwise."""
     a = ca.jacobian(e, zk)
     syms = ca.symvar(a)
     if not all(s.name() in params for s in syms) or ca.depends_on(a, zk):
         return None
-    a_num = a if not syms else ca.substitute(a, ca.vertcat(*syms),
-                                             ca.vertcat(*[values.get(s.name(), float("nan")) for s in syms]))
-    v = float(ca.evalf(a_num))
-    if not (abs(v) > 1e-12):
-        return None
+    if values is None:
+        if a.is_constant() and float(ca.DM(a)) == 0.0:
+            return None
+    else:
+        a_num = a if not syms else ca.substitute(a, ca.vertcat(*syms),
+                                                 ca.vertcat(*[values.get(s.name(), float("nan")) for s in syms]))
+        if not (abs(float(ca.evalf(a_num))) > 1e-12):
+            return None
     return ca.substitute(zk - e / a, zk, ca.SX(0.0))
 
 
@@ -98,17 +110,7 @@ def _tear(block, var_of_eq, inc, res, z, zname, solved, params, values):
     bvars = {var_of_eq[i] for i in block}
     unused = list(block)
     known, tears, explicit = set(), [], []
-    local: dict[int, ca.SX] = {}
-
-    def current(i):
-        e = res[i]
-        deps = [s for s in ca.symvar(e) if s.name() in zname and
-                (zname[s.name()] in solved or zname[s.name()] in local)]
-        if deps:
-            e = ca.substitute(e, ca.vertcat(*deps),
-                              ca.vertcat(*[local.get(zname[s.name()], solved.get(zname[s.name()])) for s in deps]))
-        return e
-
+    here = dict(solved)          # and the loop's own explicit solutions as they come
     while len(known) < len(bvars):
         progress = True
         while progress:
@@ -118,10 +120,10 @@ def _tear(block, var_of_eq, inc, res, z, zname, solved, params, values):
                 if len(left) != 1:
                     continue
                 k = next(iter(left))
-                expr = _solvable(current(i), z[k], params, values)
+                expr = _solvable(_substituted(res[i], zname, here), z[k], params, values)
                 if expr is None:
                     continue
-                local[k] = expr
+                here[k] = expr
                 explicit.append((k, expr))
                 known.add(k)
                 unused.remove(i)
@@ -163,15 +165,8 @@ def causalize(res: list, z: list, params: set, *, tearing: bool = False, values:
         if len(block) == 1:
             i = block[0]
             k = var_of_eq[i]
-            e = res[i]
-            deps = [s for s in ca.symvar(e) if s.name() in zname and zname[s.name()] in solved]
-            if deps:
-                e = ca.substitute(e, ca.vertcat(*deps), ca.vertcat(*[solved[zname[s.name()]] for s in deps]))
-            a = ca.jacobian(e, z[k])
-            if all(s.name() in params for s in ca.symvar(a)) and not ca.depends_on(a, z[k]) and \
-                    not (a.is_constant() and float(ca.DM(a)) == 0.0):
-                expr = z[k] - e / a
-                expr = ca.substitute(expr, z[k], ca.SX(0.0))
+            expr = _solvable(_substituted(res[i], zname, solved), z[k], params)
+            if expr is not None:
                 solved[k] = expr
                 explicit.append((k, expr))
                 continue

@@ -428,8 +428,9 @@ class Model:
         states, algs = self._partition(dummies)
         z = [L.w[j] for j in algs]
         res = [self._res_expr[i] for i in range(self._res_expr.numel())]
-        cz = causalize(res, z, set(L.p_names), tearing=getattr(self, "_tearing", False),
-                       values=dict(zip(L.p_names, map(float, L.p_values))))
+        tearing = getattr(self, "_tearing", False)
+        cz = causalize(res, z, set(L.p_names), tearing=tearing,
+                       values=dict(zip(L.p_names, map(float, L.p_values))) if tearing else None)
         src = _vcat([z[k] for k, _ in cz.explicit])
         dst = _vcat([e for _, e in cz.explicit])
         rem_res = _vcat([res[i] for i in cz.remaining_eq])

@@ -366,38 +366,6 @@ static int rhs(Inst *c, const double *x, double t, double *xdot) {
     return rhs_z(c, x, t, c->z, xdot);
 }
 
-/* total Jacobian d xdot / d x (nx x nx, column-major) with z eliminated; z must be consistent.
- * Keeps fz = d xdot / d z (c->B, nx x nz), G = (d res / d z)^-1 d res / d x (c->G, nz x nx) and the
- * LU of d res / d z of this point for the Radau iteration on x and z together. */
-static int jac_total(Inst *c, const double *x, double t, double *J) {
-#if NZ > 0
-    int i, j, k;
-    double *Jxz = c->B, *Rx = c->B + MAX1(NX * NZ), *G = c->G;
-    int q = 0;
-    if (call_jacx(c, x, c->z, t, J, Jxz, Rx, NULL)) return -1;
-    memcpy(c->fzv, c->jnz + jacx_nnz(0), sizeof(double) * (size_t)jacx_nnz(1));
-    if (zlu_factor_nz(c, x, c->z, t)) return -1;
-    for (j = 0; j < NX; j++) {
-        double col[NZ], tmp[NZ];
-        memcpy(col, Rx + (size_t)j * NZ, sizeof(double) * NZ);
-        splu_solve((const SpLU *)c->zsp, col, tmp);
-        for (i = 0; i < NX; i++) {
-            double acc = 0.0;
-            for (k = 0; k < NZ; k++) acc += Jxz[i + k * NX] * col[k];
-            J[i + j * NX] -= acc;
-        }
-        c->gp[j] = q;
-        for (k = 0; k < NZ; k++)
-            if (col[k] != 0.0) { c->gi[q] = k; G[q] = col[k]; q++; }
-    }
-    c->gp[NX] = q;
-    return 0;
-#else
-    if (NX == 0) return 0;
-    return call_jacx(c, x, c->z, t, J, NULL, NULL, NULL);
-#endif
-}
-
 #if NZ > 0
 /* z -= G v (G packed by jac_total) */
 static void g_times_sub(const Inst *c, const double *v, double *z) {
@@ -425,6 +393,37 @@ static void fz_times_add(const Inst *c, const double *s, double *f) {
     }
 }
 #endif
+
+/* total Jacobian d xdot / d x (nx x nx, column-major) with z eliminated; z must be consistent.
+ * J = fx - fz G with G = (d res / d z)^-1 d res / d x. Keeps the nonzeros of fz = d xdot / d z
+ * (c->fzv), G (c->G) and the LU of d res / d z of this point for the Radau iteration on x and z
+ * together. */
+static int jac_total(Inst *c, const double *x, double t, double *J) {
+#if NZ > 0
+    int i, j, k;
+    double *Rx = c->B, *G = c->G;
+    int q = 0;
+    if (call_jacx(c, x, c->z, t, J, NULL, Rx, NULL)) return -1;
+    memcpy(c->fzv, c->jnz + jacx_nnz(0), sizeof(double) * (size_t)jacx_nnz(1));
+    if (zlu_factor_nz(c, x, c->z, t)) return -1;
+    for (j = 0; j < NX; j++) {
+        double col[NZ], tmp[NZ], fzg[NX];
+        memcpy(col, Rx + (size_t)j * NZ, sizeof(double) * NZ);
+        splu_solve((const SpLU *)c->zsp, col, tmp);
+        for (i = 0; i < NX; i++) fzg[i] = 0.0;
+        fz_times_add(c, col, fzg);
+        for (i = 0; i < NX; i++) J[i + j * NX] -= fzg[i];
+        c->gp[j] = q;
+        for (k = 0; k < NZ; k++)
+            if (col[k] != 0.0) { c->gi[q] = k; G[q] = col[k]; q++; }
+    }
+    c->gp[NX] = q;
+    return 0;
+#else
+    if (NX == 0) return 0;
+    return call_jacx(c, x, c->z, t, J, NULL, NULL, NULL);
+#endif
+}
 
 static int all_finite(const double *v, int n) {
     int i;
@@ -690,7 +689,7 @@ static fmi2Status solve_initial_equations(Inst *c) {
         memcpy(Jt, IEx, sizeof(double) * NIE * NX);
 #if NZ > 0
         {   /* Jt = IEx - IEz Rz^-1 Rx */
-            double *Rx = c->B + MAX1(NX * NZ), *Rz = c->C, col[NZ];
+            double *Rx = c->B, *Rz = c->C, col[NZ];
             if (call_jacx(c, c->x, c->z, c->t, NULL, NULL, Rx, Rz) || lu_factor(NZ, Rz, c->piv)) {
                 st = ERR(c, "initialization: singular algebraic equations"); break;
             }
@@ -1504,7 +1503,7 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
     c->M3 = (double *)zalloc(c, (size_t)(VLVL_RADAU ? 2 * NX * NX : 1), sizeof(double));
     c->vec3 = (double *)zalloc(c, (size_t)(9 * NX), sizeof(double));
     c->piv3 = (int *)zalloc(c, (size_t)(NX), sizeof(int));
-    c->B = (double *)zalloc(c, (size_t)(2 * MAX1(NX * NZ)), sizeof(double));
+    c->B = (double *)zalloc(c, (size_t)MAX1(NX * NZ), sizeof(double));
     c->C = (double *)zalloc(c, (size_t)(NZ * NZ), sizeof(double));
     c->zLU = (double *)zalloc(c, (size_t)(MAX1(NZ * NZ)), sizeof(double));
     c->zpiv = (int *)zalloc(c, (size_t)(MAX1(NZ)), sizeof(int));

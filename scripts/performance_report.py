@@ -111,16 +111,12 @@ def render(cur, base, limit, env, args, sha_cur, sha_base):
             ("integrator calls", "integrator_calls", str), ("calls on a fallback option set", "robust_calls", str),
             ("events in the result", "events", str), ("IDAS steps", "steps", str)]
     for label, k, f in keys:
-        row = []
-        for src in (base, cur):
-            pass
         vals = []
         for kind in ("callisto_plain", "callisto_codegen"):
             for src in (base, cur):
                 v = (src.get(kind) or {}).get(k)
                 vals.append(f(v) if v is not None else "-")
         a(f"| {label} | {vals[0]} | {vals[1]} | {vals[2]} | {vals[3]} |")
-        del row
     if not base.get("callisto_codegen"):
         a("")
         a("The baseline codegen column was not re-measured in this run (its cold build compiles 2.1 MB of C at "

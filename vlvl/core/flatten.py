@@ -34,8 +34,8 @@ def _is_comparison(x) -> bool:
     if isinstance(x, np.ndarray) and x.dtype == bool:
         return True
     if isinstance(x, ca.SX) and x.numel():
-        return any(x[k].is_op(op) for k in range(x.numel()) for op in _COMPARISONS
-                   if not x[k].is_symbolic() and not x[k].is_constant())
+        return any(any(e.is_op(op) for op in _COMPARISONS) for e in x.elements()
+                   if not e.is_symbolic() and not e.is_constant())
     return False
 
 
@@ -266,8 +266,7 @@ class FlattenContext:
             raise ModelDefinitionError(
                 f"{comp._path_or_class()}: eq() sides have shapes {lhs.shape} and {rhs.shape}"
                 + (f" ({description})" if description else ""))
-        for k in range(lhs.numel()):
-            left, right = lhs[k], rhs[k]
+        for left, right in zip(lhs.elements(), rhs.elements()):      # column-major, as lhs[k]
             if initial:
                 self.flat.initial_equations.append(FlatEq(left - right, path, description, "initial"))
                 continue

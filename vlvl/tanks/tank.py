@@ -191,19 +191,24 @@ class TankTables(Component):
         X = tab["m_liq"]
         x = self.m_liq
         xdot = -self.mdot_eff
-        # shared breakpoint relations (one zero crossing per interior row)
+        # shared breakpoint relations (one zero crossing per interior row), and the ramp and step
+        # of each interior row, built once for all the tables
         above = [x > float(X[k]) for k in range(1, X.size - 1)]
+        ramp = ca.vertcat(*[ca.if_else(a, x - float(X[k + 1]), 0.0) for k, a in enumerate(above)])
+        step = ca.vertcat(*[ca.if_else(a, 1.0, 0.0) for a in above])
+        x_rel = x - float(X[0])
 
         def interp(Y):
+            """Piecewise-linear table of m_liq as a sum of ramps (the slope changes at the interior
+            rows times the ramps): value and slope d/dm_liq."""
             Y = np.asarray(Y, float)
             S = np.diff(Y) / np.diff(X)
-            y = float(Y[0]) + float(S[0]) * (x - float(X[0]))
-            s = float(S[0])
-            for k in range(1, X.size - 1):
-                dS = float(S[k] - S[k - 1])
-                if dS != 0.0:
-                    y = y + dS * ca.if_else(above[k - 1], x - float(X[k]), 0.0)
-                    s = s + dS * ca.if_else(above[k - 1], 1.0, 0.0)
+            y = float(Y[0]) + float(S[0]) * x_rel
+            s = ca.SX(float(S[0]))
+            if X.size > 2:
+                dS = ca.DM(np.diff(S))              # zero entries drop out of the products
+                y = y + ca.dot(dS, ramp)
+                s = s + ca.dot(dS, step)
             return y, s
 
         self.eq(self.der(self.m_liq), xdot)

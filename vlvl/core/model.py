@@ -8,7 +8,6 @@ built on first use for a given state selection and cached.
 """
 from __future__ import annotations
 
-import pickle
 from collections import namedtuple
 from dataclasses import dataclass, field
 
@@ -18,6 +17,7 @@ from collections.abc import Mapping
 import casadi as ca
 import numpy as np
 
+from . import serialization
 from .declarations import check_bounds, numeric_array
 from .errors import ArgumentError, ModelDefinitionError, ParameterError, check_writable
 from .loops import summary_lines as loop_summary_lines
@@ -138,15 +138,7 @@ def model_find(model, pattern: str) -> list:
     return [v for n, v in infos.items() if n == pattern or n.startswith(pattern + ".") or n.startswith(pattern + "[")]
 
 def _unpickle_model(payload: bytes):
-    model = object.__new__(Model)
-    with ca.global_unpickle_context():
-        state = pickle.loads(payload)
-    model.__dict__.update(state)
-    model._integrators = {}
-    model._zsolvers = {}
-    model._pending_builds = {}
-    model._deferred_builds = {}
-    return model
+    return Model._from_state(serialization.loads(payload))
 
 
 def dm_to_numpy(dm) -> np.ndarray:
@@ -199,6 +191,25 @@ class Model:
         self._trim_presets = dict(presets()) if callable(presets) else {}
         self._build_functions(input_expr, all_names, discrete_order)
         self.default_dummies = self._default_selection()
+        return self
+
+    @classmethod
+    def _from_state(cls, state: dict, *, component=None, name=None, codegen=None):
+        """A model from a pickled state (:meth:`_state`): caches empty. From the model cache
+        (``component`` given): the options that do not change the compiled content (``name``,
+        ``codegen``) and the root component's trim presets are this compile's."""
+        self = object.__new__(cls)
+        self.__dict__.update(state)
+        self._integrators = {}
+        self._zsolvers = {}
+        self._pending_builds = {}
+        self._deferred_builds = {}
+        if component is not None:
+            self.name = name
+            self._codegen = codegen
+            presets = getattr(component, "trim_presets", None)
+            self._trim_presets = dict(presets()) if callable(presets) else {}
+            self.build_counts = {k: 0 for k in self.build_counts}
         return self
 
     def _default_selection(self):
@@ -682,13 +693,21 @@ class Model:
                  f"  outputs ({len(self.flat.outputs)}): " + ", ".join(self.flat.outputs[:30])]
         lines += loop_summary_lines(getattr(self.flat, "loops", []))
         if self._timings:
-            lines.append(f"  compile time: {self._timings.get('total', 0.0):.3f} s")
+            lines.append(f"  compile time: {self._timings.get('total', 0.0):.3f} s" +
+                         (" (loaded from the model cache)" if self._timings.get("cache_hit") else ""))
         if self._warnings:
             lines.append(f"  warnings: {len(self._warnings)} (model.warnings())")
         return "\n".join(lines)
 
     def warnings(self) -> list[str]:
         return list(self._warnings)
+
+    def compile_timings(self) -> dict:
+        """Wall seconds of the compile stages (``flatten``, ``relations``, ``alias``,
+        ``index_reduction``, ``functions``, ``cache``: key, load or store, ``total``) and
+        ``cache_hit`` (True: loaded from the model cache, :mod:`vlvl.core.model_cache`; the stages
+        after ``flatten`` did not run)."""
+        return dict(self._timings)
 
     # ------------------------------------------------------------- dotted access
     def __getitem__(self, name: str) -> VariableInfo:
@@ -705,14 +724,16 @@ class Model:
 
     # ------------------------------------------------------------ pickling
     def __reduce__(self):
-        """Pickle support (multiprocessing, Dask workers): the symbolic and numeric CasADi objects are
-        serialized with CasADi's pickle context; built integrators and solvers are caches and are
-        rebuilt on first use where the model is unpickled."""
-        state = {k: v for k, v in self.__dict__.items()       # compiler processes stay here
-                 if k not in ("_integrators", "_zsolvers", "_pending_builds", "_deferred_builds")}
-        with ca.global_pickle_context():
-            payload = pickle.dumps(state, protocol=pickle.HIGHEST_PROTOCOL)
-        return _unpickle_model, (payload,)
+        """Pickle support (multiprocessing, Dask workers, the model cache): the SX expressions are
+        serialized in one batch (:mod:`vlvl.core.serialization`), the CasADi functions with CasADi's
+        pickle context; built integrators and solvers are caches and are rebuilt on first use where
+        the model is unpickled."""
+        return _unpickle_model, (serialization.dumps(self._state()),)
+
+    def _state(self) -> dict:
+        """What a pickle of the model holds: everything but the caches and the compiler processes."""
+        return {k: v for k, v in self.__dict__.items()
+                if k not in ("_integrators", "_zsolvers", "_pending_builds", "_deferred_builds")}
 
     def __repr__(self):
         return f"<vlvl.Model {self.name}: {len(self.states())} states, {len(self.reduced.equations)} equations>"

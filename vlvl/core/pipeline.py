@@ -14,6 +14,7 @@ import numpy as np
 from .alias import (AliasResult, apply_substitution, eliminate_aliases, eliminate_derivative_aliases,
                     expose_linear_constraints)
 from .errors import ModelDefinitionError, StructuralError
+from . import model_cache
 from .flatten import flatten
 from .index_reduction import reduce_index
 from .relations import RelationExtractor
@@ -58,7 +59,7 @@ def _check_flat_balance(flat):
 
 
 def compile(component, *, name: str | None = None, codegen: bool = False,  # noqa: A001
-            tearing: bool = False) -> Model:
+            tearing: bool = False, cache: bool | None = None) -> Model:
     """Compile a component tree into an immutable, reusable :class:`Model`.
 
     Parameters
@@ -79,11 +80,28 @@ def compile(component, *, name: str | None = None, codegen: bool = False,  # noq
         unknowns leave the implicit system, which keeps only the tear variables and the loops'
         residual equations (Callisto: 143 implicit algebraic unknowns without, see
         docs/performance.md for the figures with).
+    cache : bool, optional
+        Keep the compiled model in the on-disk model cache and load it from there when the same
+        content is compiled again (:mod:`vlvl.core.model_cache`: keyed by the SHA-256 of the flat
+        model, the options and vlvl's code; callisto-slosh: about 1 s instead of 7 s). Default:
+        on, unless the environment variable ``VLVL_MODEL_CACHE`` is 0.
+        ``model.compile_timings()["cache_hit"]`` tells whether a model came from the cache.
     """
     timings = {}
     t_start = _time.perf_counter()
     flat = flatten(component)
     timings["flatten"] = _time.perf_counter() - t_start
+    digest = None
+    if model_cache.enabled(cache):
+        tstage = _time.perf_counter()
+        digest = model_cache.key(flat, tearing=bool(tearing))
+        state = model_cache.load(digest) if digest is not None else None
+        timings["cache"] = _time.perf_counter() - tstage
+        if state is not None:
+            model = Model._from_state(state, component=component, name=name or flat.name, codegen=codegen)
+            timings["total"] = _time.perf_counter() - t_start
+            model._timings = {**timings, "cache_hit": True}
+            return model
     t = flat.t
     n_flat_eqs = len(flat.equations)
     n_flat_vars = sum(1 for v in flat.variables if v.kind == "continuous")
@@ -177,4 +195,10 @@ def compile(component, *, name: str | None = None, codegen: bool = False,  # noq
     model._timings.update(timings)
     for w in rx.warnings:
         model._warnings.append(w)
+    if digest is not None:
+        tstage = _time.perf_counter()
+        model._timings["cache_stored"] = model_cache.store(digest, model._state())
+        model._timings["cache"] += _time.perf_counter() - tstage
+        model._timings["total"] = _time.perf_counter() - t_start
+    model._timings["cache_hit"] = False
     return model

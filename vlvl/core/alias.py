@@ -24,11 +24,21 @@ class AliasResult:
     removed_equations: int = 0
 
 
+#: The offset of most aliases; compared by identity (``is _ZERO``: no SX arithmetic on it).
+_ZERO = ca.SX(0.0)
+
+
 def _classify(res: ca.SX, var_syms: dict, param_names: set):
     """Return ('alias', a, b, sign, offset) for a = sign*b + offset, ('bind', a, expr) for a = expr(params).
 
     ``offset`` and ``expr`` depend on parameters only; ``sign`` is +-1.
     """
+    if res.is_op(ca.OP_SUB) or res.is_op(ca.OP_ADD):
+        a, b = res.dep(0), res.dep(1)
+        if a.is_symbolic() and b.is_symbolic() and a.name() in var_syms and b.name() in var_syms \
+                and a.name() != b.name():
+            # a - b or a + b, most connection equations: no Jacobian needed
+            return ("alias", a.name(), b.name(), 1.0 if res.is_op(ca.OP_SUB) else -1.0, _ZERO)
     syms = ca.symvar(res)
     vs = [s for s in syms if s.name() in var_syms]
     others = [s for s in syms if s.name() not in var_syms]
@@ -38,7 +48,7 @@ def _classify(res: ca.SX, var_syms: dict, param_names: set):
     jac = ca.jacobian(res, v)
     if not jac.is_constant():
         return None
-    j = [float(ca.DM(jac[0, i])) for i in range(len(vs))]
+    j = [float(x) for x in ca.DM(jac).full().ravel()]
     if j[0] == 0 or (len(vs) == 2 and abs(j[0]) != abs(j[1])):
         return None
     rest = ca.substitute(res, v, ca.DM.zeros(len(vs)))
@@ -70,16 +80,19 @@ def eliminate_aliases(flat, keep_names: set, known: set | None = None) -> AliasR
         except Exception:  # noqa: BLE001
             return 0.0
 
+    zero = _ZERO
     while True:
         var_syms = {v.name: v.sym for v in flat.variables if v.kind == "continuous"}
         vmap = {v.name: v for v in flat.variables}
         parent: dict[str, tuple] = {}     # n -> (p, s, o): n = s*p + o
 
         def find(n):
-            sign, off = 1.0, ca.SX(0.0)
+            """Root of n's class with n = sign * root + off (zero offsets cost no SX arithmetic)."""
+            sign, off = 1.0, zero
             while n in parent:
                 p, s_, o = parent[n]
-                off = sign * o + off
+                if o is not zero:
+                    off = sign * o + off
                 sign *= s_
                 n = p
             return n, sign, off
@@ -120,9 +133,9 @@ def eliminate_aliases(flat, keep_names: set, known: set | None = None) -> AliasR
                     continue
                 # sa*ra + oa = sign*(sb*rb + ob) + off  ->  ra = k*rb + q
                 k = sign * sb / sa
-                q = (sign * ob + off - oa) / sa
+                q = zero if ob is zero and oa is zero and off.is_zero() else (sign * ob + off - oa) / sa
                 if rank(ra) <= rank(rb):
-                    parent[rb] = (ra, 1.0 / k, -q / k)
+                    parent[rb] = (ra, 1.0 / k, zero if q is zero else -q / k)
                 else:
                     parent[ra] = (rb, k, q)
                 changed = True

@@ -111,9 +111,21 @@ class RelationExtractor:
         """Rewrite, then name each new relation after the first expression that uses it."""
         before = len(self.relations)
         out = self.rewrite(exprs, components)
-        for rel in self.relations[before:]:
-            for e, comp in zip(out, components):
-                if ca.depends_on(e, rel.sym):
-                    rel.component = comp
-                    break
+        new = self.relations[before:]
+        if not new:
+            return out
+        # one Jacobian pattern instead of a depends_on per (relation, expression): rows of the
+        # stacked expressions, mapped back to the expression they belong to
+        owner, pieces = [], []
+        for k, e in enumerate(out):
+            if e is not None and e.numel():
+                pieces.append(ca.vec(e))
+                owner += [k] * e.numel()
+        if not pieces:
+            return out
+        pattern = ca.jacobian_sparsity(ca.vertcat(*pieces), ca.vertcat(*[rel.sym for rel in new]))
+        colind, rows = pattern.colind(), pattern.row()
+        for j, rel in enumerate(new):
+            if colind[j + 1] > colind[j]:
+                rel.component = components[owner[min(rows[colind[j]:colind[j + 1]])]]
         return out

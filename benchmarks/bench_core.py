@@ -339,8 +339,8 @@ def main(argv=None):
     report = {"environment": env, "args": vars(args), "models": {}}
     t_all = time.perf_counter()
     # warm-up: imports, LAPACK/SUNDIALS plugin loading and first-call costs are not charged to a model
-    vl.compile(bouncing_mass.build()).simulate(t_end=0.1, dt_out=0.01)
-    vl.compile(chain.build(3)).simulate(t_end=0.01, dt_out=1e-3)
+    vl.compile(bouncing_mass.build(), codegen=False).simulate(t_end=0.1, dt_out=0.01)
+    vl.compile(chain.build(3), codegen=False).simulate(t_end=0.01, dt_out=1e-3)
     try:
         for key in [k.strip() for k in args.models.split(",") if k.strip()]:
             if key == "events":

@@ -127,7 +127,7 @@ def main(argv=None):
             continue
         build, t_end, dt, names, inputs = models[name]
         t0 = time.perf_counter()
-        m = vl.compile(build(), tearing=args.tearing)
+        m = vl.compile(build(), tearing=args.tearing, codegen=False)
         t_compile = time.perf_counter() - t0
         line = {"model": name, "states": len(m.states()), "compile": t_compile}
         for kind in kinds:

@@ -111,7 +111,7 @@ def bench_chain(n, repeat):
     out["hand_steps"] = int(st.get("nsteps", 0))
     for suffix, tearing in (("", False), ("_torn", True)):
         t0 = time.perf_counter()
-        model = vl.compile(PendulumChain(n), tearing=tearing)
+        model = vl.compile(PendulumChain(n), tearing=tearing, codegen=False)
         out["compile" + suffix] = time.perf_counter() - t0
         model.simulate(t_end=T_END, dt_out=DT_OUT, rtol=RTOL, atol=ATOL)
         walls = []
@@ -172,7 +172,8 @@ def main(argv=None):
     args = ap.parse_args(argv)
     rows = [bench_chain(int(n), args.repeat) for n in args.n.split(",")]
     print(f"chain of N pendulums, {T_END} s, rtol {RTOL}, atol {ATOL} (min of {args.repeat})")
-    print("vlvl: the default compile; torn: vl.compile(..., tearing=True); z: implicit algebraic unknowns")
+    print("vlvl: vl.compile(..., codegen=False) (the CasADi VM, as the hand model); torn: tearing=True; "
+          "z: implicit algebraic unknowns")
     print(f"{'N':>4} {'hand':>10} {'vlvl':>10} {'ratio':>7} {'vlvl IDAS':>10} {'steps h/v':>12} {'z':>4} "
           f"{'|dq| end':>10} {'torn':>10} {'ratio':>7} {'steps':>6} {'z':>4} {'|dq| end':>10}")
     for r in rows:

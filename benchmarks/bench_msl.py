@@ -30,7 +30,7 @@ def measure(path, repeat):
     mod = _runner.load_example(path)
     ref = load_reference(Path(path).stem)
     t0 = time.perf_counter()
-    model = vlvl.compile(mod.build())
+    model = vlvl.compile(mod.build(), codegen=False)
     compile_s = time.perf_counter() - t0
     kw = dict(t_start=ref.start_time, t_end=ref.stop_time, dt_out=ref.interval, rtol=1e-8, atol=1e-10)
     kw.update(getattr(mod, "SIMULATE", {}))

@@ -46,7 +46,7 @@ def scenario_figures(name, t_end=None, repeat=1):
     sc = reg.scenario(name)
     t_end = sc.t_end if t_end is None else min(t_end, sc.t_end)
     t0 = time.perf_counter()
-    model = vl.compile(sc.build())
+    model = vl.compile(sc.build(), codegen=False)
     t_compile = time.perf_counter() - t0
     kw = dict(t_end=t_end, dt_out=sc.dt_out, inputs=sc.inputs, params=sc.params, **sc.solver_options())
     t0 = time.perf_counter()
@@ -79,7 +79,7 @@ class _Drop(vl.Component):
 def stiffness_sweep(stiffnesses=(1e4, 1e5, 1e6, 1e7, 1e8), t_end=0.5):
     rows = []
     for c in stiffnesses:
-        model = vl.compile(_Drop(c))
+        model = vl.compile(_Drop(c), codegen=False)
         t0 = time.perf_counter()
         res = model.simulate(t_end=t_end, dt_out=1e-3, rtol=1e-6, atol=1e-9)
         wall = time.perf_counter() - t0

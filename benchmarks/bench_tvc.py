@@ -75,7 +75,7 @@ def combination(mpt, motor, pde, t_end, repeat, dt_out=2e-4):
         bench = EmaTestBench(mpt=getattr(tvc, mpt), motor=getattr(tvc, motor), pde=getattr(tvc, pde), data=data)
         out["build_s"] = time.perf_counter() - t0
         t0 = time.perf_counter()
-        model = vl.compile(bench)
+        model = vl.compile(bench, codegen=False)
         out["compile_s"] = time.perf_counter() - t0
         out["states"] = len(model.states())
         res, first, steady = _timed_runs(model, repeat, t_end=t_end, dt_out=min(dt_out, t_end / 50),
@@ -128,7 +128,7 @@ def callisto_run(label, build, t_end, repeat, dt_out=0.02, params=None):
     comp = build()
     out["build_s"] = time.perf_counter() - t0
     t0 = time.perf_counter()
-    model = vl.compile(comp)
+    model = vl.compile(comp, codegen=False)
     out["compile_s"] = time.perf_counter() - t0
     out["states"] = len(model.states())
     res, first, steady = _timed_runs(model, repeat, t_end=t_end, dt_out=dt_out, params=params or None)

@@ -65,7 +65,7 @@ class BuckLeg(vl.Component):
 def events_per_second(model_factory, t_end, dt_out, repeat=3, **sim):
     """Steady simulate of the model: wall, events, time and state events per wall second."""
     import time
-    model = vl.compile(model_factory())
+    model = vl.compile(model_factory(), codegen=False)
     model.simulate(t_end=t_end, dt_out=dt_out, **sim)
     best = None
     for _ in range(repeat):

@@ -112,7 +112,7 @@ def table_vs_callable(repeat):
             self.connect(self.spring.flange_b, self.damper.flange_b, self.mass.flange_a, self.force.flange)
             self.connect(self.u, self.force.f)
 
-    model = vl.compile(Driven())
+    model = vl.compile(Driven(), codegen=False)
     name = model.inputs()[0]
     t_end = 10.0
 

@@ -3,6 +3,9 @@
 * Makes the repository importable without installation.
 * ``DATA``: the vendored reference data (``tests/data/refdata``, synced by ``scripts/sync_refdata.py``);
   no test reads anything outside the repository.
+* ``VLVL_CODEGEN=0`` unless set: ``vl.compile`` builds C in the background by default where a
+  compiler exists; the suite compiles hundreds of models on two cores, so it keeps the CasADi
+  virtual machine unless a test asks for codegen (tests/core/test_codegen.py tests the default).
 * Under ``CI=true`` (set by ``.ci/run``) or ``VLVL_STRICT_REFERENCES=1`` a skipped MSL reference test
   (``tests/msl/``) is reported as a failure: the validation must never silently disappear.
 """
@@ -15,6 +18,8 @@ import pytest
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 if ROOT not in sys.path:
     sys.path.insert(0, ROOT)
+
+os.environ.setdefault("VLVL_CODEGEN", "0")
 
 DATA = Path(ROOT) / "tests" / "data" / "refdata"
 MSL_TESTS = Path(ROOT) / "tests" / "msl"

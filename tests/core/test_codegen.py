@@ -220,3 +220,93 @@ def test_model_codegen_compiles_dae_and_reconstruction(cache, mode):
     for name in ("mass.s", "spring.f", "damper.f", "mass.a"):
         assert np.allclose(res[name], ref[name], rtol=1e-9, atol=1e-12), name
     assert np.max(np.abs(res["mass.s"] - msd_solution(res.t))) < 1e-6
+
+
+def test_default_mode_follows_the_compiler_and_the_environment(cache, monkeypatch):
+    import vlvl as vl
+    from tests.core.models import MassSpringDamper
+    from vlvl.core.errors import ArgumentError
+
+    monkeypatch.delenv("VLVL_CODEGEN", raising=False)
+    assert codegen.default_mode() is codegen.compiler_available()
+    monkeypatch.setenv("VLVL_CODEGEN", "0")
+    assert codegen.default_mode() is False
+    assert vl.compile(MassSpringDamper())._codegen is False
+    monkeypatch.setenv("VLVL_CODEGEN", "wait")
+    assert codegen.default_mode() == ("wait" if codegen.compiler_available() else False)
+    # no compiler: the default is the CasADi VM, without a warning (an explicit True warns)
+    monkeypatch.setenv("VLVL_CODEGEN", "1")
+    monkeypatch.setenv("VLVL_CC", "no-such-compiler-vlvl")
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        model = vl.compile(MassSpringDamper())
+        assert model._codegen is False
+        res = model.simulate(t_end=0.2, dt_out=0.01)
+    assert res["mass.s"][0] == pytest.approx(0.1)
+    with pytest.raises(ArgumentError, match="codegen"):
+        vl.compile(MassSpringDamper(), codegen="fast")
+
+
+@needs_cc
+def test_default_compile_builds_in_the_background(cache, monkeypatch):
+    import vlvl as vl
+    from tests.core.models import MassSpringDamper, msd_solution
+
+    monkeypatch.delenv("VLVL_CODEGEN", raising=False)
+    model = vl.compile(MassSpringDamper(c=123.0))
+    assert model._codegen is True
+    model.simulate(t_end=0.1, dt_out=0.01)                     # starts the build, runs on the VM
+    assert model.refresh_codegen(wait=True) == 0
+    res = model.simulate(t_end=1.0, dt_out=0.01)
+    dae = [v for k, v in model._integrators.items() if isinstance(k, tuple) and k[0] == "dae"]
+    assert dae and all(f.class_name() == "External" for f in dae)
+    assert np.max(np.abs(res["mass.s"] - msd_solution(res.t, c=123.0))) < 1e-6
+
+
+@needs_cc
+def test_unpickled_model_uses_cached_libraries_and_never_starts_a_compiler(cache, monkeypatch):
+    import pickle
+    import vlvl as vl
+    from tests.core.models import MassSpringDamper, msd_solution
+
+    model = vl.compile(MassSpringDamper(c=77.0), codegen=True)
+    other = pickle.loads(pickle.dumps(model))        # as a Dask worker gets it
+    assert other._codegen == "cached"
+    res = other.simulate(t_end=1.0, dt_out=0.01)
+    assert not other._pending_builds and not other._deferred_builds
+    assert not list(cache.glob("*.so")) and not list(cache.glob(".build-*"))
+    assert np.max(np.abs(res["mass.s"] - msd_solution(res.t, c=77.0))) < 1e-6
+    model.simulate(t_end=0.1, dt_out=0.01)           # the original builds ...
+    assert model.refresh_codegen(wait=True) == 0
+    again = pickle.loads(pickle.dumps(model))        # ... and a later worker loads the library
+    again.simulate(t_end=0.1, dt_out=0.01)
+    dae = [v for k, v in again._integrators.items() if isinstance(k, tuple) and k[0] == "dae"]
+    assert dae and all(f.class_name() == "External" for f in dae)
+
+
+@needs_cc
+def test_background_build_finishes_after_the_interpreter_exits(cache):
+    """The builder is detached: a build still running at exit lands in the cache afterwards."""
+    import subprocess
+    import sys
+    import time
+    script = ("import casadi as ca\n"
+              "from vlvl.core import codegen\n"
+              "x = ca.SX.sym('x', 30)\n"
+              "e = x\n"
+              "for i in range(300):\n"
+              "    e = ca.sin(e) * x + ca.cos(e[::-1])\n"
+              "f = ca.Function('exit_probe', [x], [ca.sum1(e)])\n"
+              "b = codegen.compile_in_background(f, evaluation_only=True)\n"
+              "print(type(b).__name__, b.proc.poll() is None)\n")
+    root = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+    out = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=300,
+                         env=dict(os.environ, VLVL_CACHE_DIR=str(cache), PYTHONPATH=root))
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.split() == ["BackgroundBuild", "True"]      # still compiling at exit
+    for _ in range(600):
+        if list(cache.glob("exit_probe-*.so")):
+            break
+        time.sleep(0.5)
+    assert len(list(cache.glob("exit_probe-*.so"))) == 1
+    assert not list(cache.glob(".build-*"))

@@ -39,6 +39,9 @@ Environment variables
 ``VLVL_CC``
     compiler command (may contain arguments).  If set but not found, code
     generation is disabled (useful to force the pure-CasADi path).
+``VLVL_CODEGEN``
+    default of ``vl.compile(codegen=None)``: ``0`` (off), ``1`` (on where a compiler is
+    found: the default), ``wait`` (compile before the first run); see :func:`default_mode`.
 ``VLVL_CFLAGS``
     optimisation flags replacing the default ``-O1`` (``-shared -fPIC`` are
     always added). ``-O1`` compiles the generated straight-line code about
@@ -73,7 +76,7 @@ import casadi as ca
 import numpy as np
 
 __all__ = ["BackgroundBuild", "CodegenWarning", "compile_in_background", "compiled", "compiler_available",
-           "default_cache_dir", "find_compiler", "generate_source", "reset_stats", "stats"]
+           "default_cache_dir", "default_mode", "find_compiler", "generate_source", "reset_stats", "stats"]
 
 #: Optimisation flags used unless ``VLVL_CFLAGS`` is set.
 DEFAULT_OPT_FLAGS = ("-O1",)
@@ -174,6 +177,24 @@ def compiler_available() -> bool:
         ``True`` if :func:`find_compiler` returns a command.
     """
     return find_compiler() is not None
+
+
+def default_mode() -> bool | str:
+    """What ``vl.compile(codegen=None)`` does: ``True`` (background build) where a C compiler is
+    found, else ``False``. ``VLVL_CODEGEN`` overrides it: ``0``/``off``/``false`` (never),
+    ``1``/``on``/``true`` (where a compiler is found), ``wait`` (compile before the first run).
+
+    Returns
+    -------
+    bool or str
+        ``True``, ``False`` or ``"wait"``.
+    """
+    env = os.environ.get("VLVL_CODEGEN", "").strip().lower()
+    if env in ("0", "off", "false", "no"):
+        return False
+    if not compiler_available():
+        return False
+    return "wait" if env == "wait" else True
 
 
 def _opt_flags() -> list[str]:
@@ -383,13 +404,33 @@ def compiled(fn: ca.Function, *, cache_dir: str | os.PathLike | None = None,
 
 
 # --------------------------------------------------------------------------- background builds
+#: The detached builder of :class:`BackgroundBuild` (run as ``python -c``): compiles, moves the
+#: library into the cache on success, leaves the compiler's messages in ``compiler.log`` otherwise.
+_BUILDER = """
+import os, shutil, subprocess, sys
+cmd, src, lib, target, tmpdir, timeout = sys.argv[1:-5], *sys.argv[-5:]
+with open(os.path.join(tmpdir, "compiler.log"), "wb") as log:
+    try:
+        rc = subprocess.run([*cmd, src, "-o", lib, "-lm"], stdout=log, stderr=log, cwd=tmpdir,
+                            timeout=float(timeout)).returncode
+    except subprocess.TimeoutExpired:
+        log.write(b"compilation timed out")
+        rc = 124
+if rc == 0 and os.path.exists(lib):
+    os.replace(lib, target)
+    shutil.rmtree(tmpdir, ignore_errors=True)
+sys.exit(rc)
+"""
+
+
 class BackgroundBuild:
-    """A library compiled by a separate compiler process (see :func:`compile_in_background`).
+    """A library compiled by a separate, detached process (see :func:`compile_in_background`).
 
     :meth:`poll` returns ``None`` while the compiler runs, then the external function (or the
     original function, with a :class:`CodegenWarning`, if the build failed). :meth:`wait`
-    blocks. A build still running when the interpreter exits is waited for, so the library
-    lands in the cache for the next process.
+    blocks. The builder runs in its own session and moves the library into the cache itself,
+    so a build still running when the interpreter exits finishes on its own (the library lands
+    in the cache for the next process) and the exit does not wait for it.
     """
 
     def __init__(self, fn, source, cmd, target, derivatives, evaluation_only=False):
@@ -399,31 +440,31 @@ class BackgroundBuild:
         target.parent.mkdir(parents=True, exist_ok=True)
         self.tmpdir = tempfile.mkdtemp(prefix=".build-", dir=target.parent)
         src = os.path.join(self.tmpdir, _CG_NAME + ".c")
-        self.lib = os.path.join(self.tmpdir, _CG_NAME + _LIB_SUFFIX)
+        lib = os.path.join(self.tmpdir, _CG_NAME + _LIB_SUFFIX)
         with open(src, "w") as fh:
             fh.write(source)
         self.t0 = time.perf_counter()
-        self.proc = subprocess.Popen([*cmd, src, "-o", self.lib, "-lm"], stdout=subprocess.DEVNULL,
-                                     stderr=subprocess.PIPE, cwd=self.tmpdir)
-        _PENDING.append(self)
+        self.proc = subprocess.Popen(
+            [sys.executable, "-c", _BUILDER, *cmd, src, lib, str(target), self.tmpdir, str(COMPILE_TIMEOUT)],
+            stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+            cwd=self.tmpdir, start_new_session=True)
 
     def _finish(self):
-        err = self.proc.stderr.read().decode(errors="replace") if self.proc.stderr else ""
-        if self.proc.stderr:
-            self.proc.stderr.close()
         _STATS["compile_seconds"] += time.perf_counter() - self.t0
-        ok = self.proc.returncode == 0 and os.path.exists(self.lib)
-        if ok:
-            os.replace(self.lib, self.target)
-            _STATS["compiles"] += 1
+        ok = self.proc.returncode == 0 and self.target.exists()
+        if not ok:
+            try:
+                with open(os.path.join(self.tmpdir, "compiler.log"), errors="replace") as fh:
+                    err = fh.read()
+            except OSError:
+                err = ""
         shutil.rmtree(self.tmpdir, ignore_errors=True)
-        if self in _PENDING:
-            _PENDING.remove(self)
         if not ok:
             msg = err.strip().splitlines()[-5:]
             self.result = _fallback(self.fn, f"compilation failed (status {self.proc.returncode}: "
                                     + " | ".join(msg) + ")")
         else:
+            _STATS["compiles"] += 1
             # the library is in the cache now: load and check it as for a synchronous build
             self.result = compiled(self.fn, cache_dir=self.target.parent, derivatives=self.derivatives,
                                    evaluation_only=self.evaluation_only)
@@ -445,22 +486,6 @@ class BackgroundBuild:
             self.proc.kill()
             self.proc.wait()
         return self._finish()
-
-
-_PENDING: list = []
-
-
-def _wait_pending():
-    for b in list(_PENDING):
-        try:
-            b.wait()
-        except Exception:  # noqa: BLE001 - never fail at interpreter exit
-            pass
-
-
-import atexit  # noqa: E402
-
-atexit.register(_wait_pending)
 
 
 def compile_in_background(fn: ca.Function, *, cache_dir: str | os.PathLike | None = None,

@@ -204,7 +204,12 @@ class Model:
         self._zsolvers = {}
         self._pending_builds = {}
         self._deferred_builds = {}
-        if component is not None:
+        if component is None:
+            # unpickled in another process (a Dask worker, multiprocessing): use the compiled
+            # libraries already in the cache, never start compilers there
+            if self._codegen:
+                self._codegen = "cached"
+        else:
             self.name = name
             self._codegen = codegen
             presets = getattr(component, "trim_presets", None)
@@ -471,7 +476,8 @@ class Model:
             if isinstance(built, ca.Function):
                 info["reconstruct_eval"] = built
             elif built is None:
-                self._deferred_builds = {**getattr(self, "_deferred_builds", {}), key: reconstruct}
+                if self._codegen != "cached":      # unpickled elsewhere: cached libraries only
+                    self._deferred_builds = {**getattr(self, "_deferred_builds", {}), key: reconstruct}
             else:
                 self._pending_builds = {**getattr(self, "_pending_builds", {}), key: built}
         return info
@@ -487,10 +493,10 @@ class Model:
                 dae = compiled(dae, derivatives=False)
                 self.refresh_codegen(wait=True)      # the reconstruction, built meanwhile
             else:        # cached library at once; otherwise built while runs use the CasADi VM
-                built = compile_in_background(dae)
+                built = compile_in_background(dae, start=self._codegen != "cached")
                 if isinstance(built, ca.Function):
                     dae = built
-                else:
+                elif built is not None:
                     self._pending_builds = {**getattr(self, "_pending_builds", {}), key: built}
         self._integrators[key] = dae
         return dae

@@ -13,7 +13,8 @@ import numpy as np
 
 from .alias import (AliasResult, apply_substitution, eliminate_aliases, eliminate_derivative_aliases,
                     expose_linear_constraints)
-from .errors import ModelDefinitionError, StructuralError
+from .codegen import default_mode
+from .errors import ArgumentError, ModelDefinitionError, StructuralError
 from . import model_cache
 from .flatten import flatten
 from .index_reduction import reduce_index
@@ -58,7 +59,7 @@ def _check_flat_balance(flat):
     check_balance([e.label() for e in flat.equations], [f"{v.name} ({v.component or 'root'})" for v in cont], inc)
 
 
-def compile(component, *, name: str | None = None, codegen: bool = False,  # noqa: A001
+def compile(component, *, name: str | None = None, codegen: bool | str | None = None,  # noqa: A001
             tearing: bool = False, cache: bool | None = None) -> Model:
     """Compile a component tree into an immutable, reusable :class:`Model`.
 
@@ -68,13 +69,16 @@ def compile(component, *, name: str | None = None, codegen: bool = False,  # noq
         The root of the model (an assembly or a vehicle).
     name : str, optional
         Model name (default: the root's class name).
-    codegen : bool or "wait"
+    codegen : bool, "wait" or None
         Compile the DAE functions to C with the system compiler (cached on
-        disk by content hash) for faster simulation. Falls back to the pure
-        CasADi path if no compiler is available. ``True``: a cached library is
-        loaded at once; otherwise the compiler runs in the background and runs
-        use the CasADi virtual machine until it is done (``model.refresh_codegen(wait=True)``
-        waits). ``"wait"``: compile before the first run.
+        disk by content hash) for faster simulation. ``True``: a cached library is
+        loaded at once; otherwise the compiler runs in the background (a detached
+        process: the interpreter's exit does not wait for it) and runs use the CasADi
+        virtual machine until it is done (``model.refresh_codegen(wait=True)`` waits).
+        ``"wait"``: compile before the first run. ``False``: the CasADi virtual machine.
+        Default (None): ``True`` where a C compiler is found, else ``False`` without a
+        warning; the environment variable ``VLVL_CODEGEN`` (0 / 1 / wait) overrides the
+        default (:func:`vlvl.core.codegen.default_mode`).
     tearing : bool
         Tear the algebraic loops (see :mod:`vlvl.core.causalize`): their explicitly solvable
         unknowns leave the implicit system, which keeps only the tear variables and the loops'
@@ -87,6 +91,9 @@ def compile(component, *, name: str | None = None, codegen: bool = False,  # noq
         on, unless the environment variable ``VLVL_MODEL_CACHE`` is 0.
         ``model.compile_timings()["cache_hit"]`` tells whether a model came from the cache.
     """
+    codegen = default_mode() if codegen is None else codegen
+    if not (isinstance(codegen, bool) or codegen == "wait"):
+        raise ArgumentError(f"compile(): codegen must be True, False, 'wait' or None, got {codegen!r:.40}")
     timings = {}
     t_start = _time.perf_counter()
     flat = flatten(component)

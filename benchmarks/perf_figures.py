@@ -14,8 +14,9 @@ Figures (each a dict in the JSON output):
   table and as a callable (same signal), wall and events of each;
 * ``events_sampled`` / ``events_pwm`` (``benchmarks/event_models.py``, when importable): events
   per wall second;
-* ``cold_start`` (``--cold``): compile + first simulate of ``callisto-slosh`` with codegen on a
-  fresh cache directory, and a warm-cache compile + first simulate.
+* ``cold_start`` (``--only cold``): compile + first simulate of ``callisto-slosh`` with codegen on
+  a fresh cache directory (no compiled model, no library), and a warm-cache compile (the model
+  cache, :mod:`vlvl.core.model_cache`, where the tree has it) + first simulate.
 """
 from __future__ import annotations
 
@@ -181,6 +182,8 @@ def cold_start():
             out["warm_compile_and_first_simulate"] = time.perf_counter() - t0
             dae = [v for k, v in model2._integrators.items() if isinstance(k, tuple) and k and k[0] == "dae"]
             out["warm_external"] = bool(dae) and dae[0].class_name() == "External"
+            timings = model2.compile_timings() if hasattr(model2, "compile_timings") else {}
+            out["warm_model_cache_hit"] = bool(timings.get("cache_hit", False))
         del os.environ["VLVL_CACHE_DIR"]
     return out
 

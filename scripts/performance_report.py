@@ -148,17 +148,30 @@ def render(cur, base, limit, env, args, sha_cur, sha_base):
         a("")
         a("### Cold start with codegen (fresh cache directory)")
         a("")
-        a("| figure | current |")
-        a("|---|---:|")
-        a(f"| compile | {_s(c['compile'])} |")
+        a("`vl.compile(sc.build(), codegen=True)` (what the default does where a C compiler is found) on an "
+          "empty cache directory: no compiled model in the model cache (`vlvl.core.model_cache`), no C "
+          "library. Then the same in the same process with both caches warm (a new component tree of the "
+          "same content: the model cache is keyed by the SHA-256 of the flat model, the options and vlvl's "
+          "code).")
+        a("")
+        a("| figure | current | goal |")
+        a("|---|---:|---:|")
+        a(f"| compile | {_s(c['compile'])} | |")
         a(f"| compile + first simulate (runs on the CasADi VM while gcc builds in the background) | "
-          f"{_s(c['compile_and_first_simulate'])} |")
-        a(f"| library ready (from the start of compile) | {_s(c['library_ready'])} |")
-        a(f"| gcc wall | {_s(c['cc_seconds'])} |")
-        a(f"| second simulate (compiled library) | {_s(c['second_simulate'])} |")
-        a(f"| warm cache: compile | {_s(c['warm_compile'])} |")
+          f"{_s(c['compile_and_first_simulate'])} | <= 10 s |")
+        a(f"| library ready (from the start of compile) | {_s(c['library_ready'])} | |")
+        a(f"| gcc wall | {_s(c['cc_seconds'])} | |")
+        a(f"| second simulate (compiled library) | {_s(c['second_simulate'])} | |")
+        hit = c.get("warm_model_cache_hit")
+        a(f"| warm cache: compile{' (loaded from the model cache)' if hit else ''} | {_s(c['warm_compile'])} "
+          f"| <= 1 s |")
         a(f"| warm cache: compile + first simulate | {_s(c['warm_compile_and_first_simulate'])} "
-          f"(library loaded: {c['warm_external']}) |")
+          f"(library loaded: {c['warm_external']}) | |")
+        a("")
+        a("The first simulate of a model builds its IDAS integrators (one per output-point count and option "
+          "set that the run uses, about 40 ms each on Callisto: CasADi differentiates the DAE for the "
+          "Jacobian factory of every integrator) and the causalization of its state selection; neither is "
+          "kept in the model cache.")
     t = cur.get("table_vs_callable")
     tb = base.get("table_vs_callable")
     if t:

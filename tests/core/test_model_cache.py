@@ -131,6 +131,13 @@ def test_cache_off_by_option_or_environment(cache, monkeypatch):
     assert len(_entries(cache)) == 1
 
 
+def test_bad_options_are_argument_errors(cache):
+    from vlvl.core.errors import ArgumentError
+    for kw in (dict(cache="yes"), dict(cache=1), dict(tearing="no"), dict(tearing=None)):
+        with pytest.raises(ArgumentError, match=next(iter(kw))):
+            vl.compile(MassSpringDamper(), **kw)
+
+
 def test_damaged_entry_is_a_miss_and_is_rewritten(cache):
     vl.compile(MassSpringDamper())
     (entry,) = _entries(cache)

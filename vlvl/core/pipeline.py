@@ -87,13 +87,16 @@ def compile(component, *, name: str | None = None, codegen: bool | str | None = 
     cache : bool, optional
         Keep the compiled model in the on-disk model cache and load it from there when the same
         content is compiled again (:mod:`vlvl.core.model_cache`: keyed by the SHA-256 of the flat
-        model, the options and vlvl's code; callisto-slosh: about 1 s instead of 7 s). Default:
+        model, the options and vlvl's code; callisto-slosh: 0.7 s instead of 4-5 s). Default:
         on, unless the environment variable ``VLVL_MODEL_CACHE`` is 0.
         ``model.compile_timings()["cache_hit"]`` tells whether a model came from the cache.
     """
     codegen = default_mode() if codegen is None else codegen
     if not (isinstance(codegen, bool) or codegen == "wait"):
         raise ArgumentError(f"compile(): codegen must be True, False, 'wait' or None, got {codegen!r:.40}")
+    for opt, value in (("tearing", tearing), ("cache", cache)):
+        if not (isinstance(value, bool) or (value is None and opt == "cache")):
+            raise ArgumentError(f"compile(): {opt} must be True or False, got {value!r:.40}")
     timings = {}
     t_start = _time.perf_counter()
     flat = flatten(component)

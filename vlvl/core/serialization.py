@@ -65,7 +65,9 @@ def sx_batch(expressions: list) -> ca.Function:
     if not expressions:
         return ca.Function("sx_batch", [], [])
     symbols = ca.symvar(ca.veccat(*expressions))
-    return ca.Function("sx_batch", symbols, list(expressions))
+    # a model has thousands of both (callisto-touchdown: 10,511 symbols, 20,209 expressions): no
+    # warning about CasADi's advisory max_io limit
+    return ca.Function("sx_batch", symbols, list(expressions), {"max_io": 0})
 
 
 def dumps(obj) -> bytes:

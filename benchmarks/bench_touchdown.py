@@ -16,6 +16,7 @@ Usage::
     python benchmarks/bench_touchdown.py                  # both parts
     python benchmarks/bench_touchdown.py --t-end 2 --skip-scenarios
     python benchmarks/bench_touchdown.py --json touchdown.json
+    python benchmarks/bench_touchdown.py --codegen --t-end 2 --skip-sweep   # + compiled to C (rows "(C)")
 """
 from __future__ import annotations
 
@@ -38,7 +39,7 @@ from vlvl.multibody import Body, World  # noqa: E402
 GOAL_RTF = 100.0
 
 
-def scenario_figures(name, t_end=None, repeat=1):
+def scenario_figures(name, t_end=None, repeat=1, codegen=False):
     reg = Registry()
     names = {s.name for s in reg.scenarios()}
     if name not in names:
@@ -46,7 +47,7 @@ def scenario_figures(name, t_end=None, repeat=1):
     sc = reg.scenario(name)
     t_end = sc.t_end if t_end is None else min(t_end, sc.t_end)
     t0 = time.perf_counter()
-    model = vl.compile(sc.build(), codegen=False)
+    model = vl.compile(sc.build(), codegen=codegen)      # "wait": the compiled library from run 1
     t_compile = time.perf_counter() - t0
     kw = dict(t_end=t_end, dt_out=sc.dt_out, inputs=sc.inputs, params=sc.params, **sc.solver_options())
     t0 = time.perf_counter()
@@ -58,7 +59,7 @@ def scenario_figures(name, t_end=None, repeat=1):
         res = model.simulate(**kw)
         steady.append(time.perf_counter() - t0)
     st = res.stats
-    return dict(name=name, t_end=t_end, compile_s=t_compile, first_s=t_first, steady_s=min(steady),
+    return dict(name=name, codegen=bool(codegen), t_end=t_end, compile_s=t_compile, first_s=t_first, steady_s=min(steady),
                 rtf=t_end / min(steady), steps=st["steps"], events=st["events"],
                 jacobians=st["jacobian_evaluations"], integrator_calls=st["integrator_calls"],
                 states=len(getattr(model, "state_names", []) or []))
@@ -97,19 +98,24 @@ def main(argv=None):
     ap.add_argument("--repeat", type=int, default=1)
     ap.add_argument("--skip-scenarios", action="store_true")
     ap.add_argument("--skip-sweep", action="store_true")
+    ap.add_argument("--codegen", action="store_true",
+                    help="also run each scenario compiled to C (codegen='wait'; gcc time in 'compile')")
     ap.add_argument("--json", default=None)
     args = ap.parse_args(argv)
     out = {"scenarios": [], "sweep": []}
     if not args.skip_scenarios:
         print(f"{'scenario':20s} {'t_end':>6s} {'compile':>8s} {'first':>8s} {'steady':>8s} {'RTF':>8s} "
               f"{'goal':>5s} {'steps':>7s} {'events':>6s} {'jac':>6s}")
-        for name in ("callisto-legs", "callisto-touchdown", "callisto-tipover"):
-            r = scenario_figures(name, args.t_end, args.repeat)
+        runs = [(n, cg) for n in ("callisto-legs", "callisto-touchdown", "callisto-tipover")
+                for cg in ((False, "wait") if args.codegen else (False,))]
+        for name, cg in runs:
+            r = scenario_figures(name, args.t_end, args.repeat, codegen=cg)
             if r is None:
                 print(f"{name:20s} (not registered: the legs library is not present)")
                 continue
             out["scenarios"].append(r)
-            print(f"{name:20s} {r['t_end']:6.2f} {r['compile_s']:8.2f} {r['first_s']:8.2f} {r['steady_s']:8.2f} "
+            label = name + (" (C)" if cg else "")
+            print(f"{label:20s} {r['t_end']:6.2f} {r['compile_s']:8.2f} {r['first_s']:8.2f} {r['steady_s']:8.2f} "
                   f"{r['rtf']:8.3f} {GOAL_RTF:5.0f} {r['steps']:7d} {r['events']:6d} {r['jacobians']:6d}")
     if not args.skip_sweep:
         print("\npenalty stiffness vs wall time (10 kg at 1 m/s, zeta = 0.3, 0.5 s simulated)")

@@ -310,3 +310,26 @@ def test_background_build_finishes_after_the_interpreter_exits(cache):
         time.sleep(0.5)
     assert len(list(cache.glob("exit_probe-*.so"))) == 1
     assert not list(cache.glob(".build-*"))
+
+
+@needs_cc
+def test_reconstruction_build_starts_when_the_dae_library_is_cached(cache, monkeypatch):
+    """One run per process (the CLI): with the DAE library already cached, the reconstruction's
+    library is built during that run, not deferred to a run that never comes."""
+    import vlvl as vl
+    from tests.core.models import MassSpringDamper
+
+    first = vl.compile(MassSpringDamper(c=91.0), codegen=True)
+    first.simulate(t_end=0.1, dt_out=0.01)
+    first._dae_function(first.default_dummies)
+    pending = dict(first._pending_builds)
+    assert pending and all(k[0] == "dae" for k in pending)
+    for build in pending.values():
+        build.wait()                             # the DAE library is in the cache now
+    libs = set(cache.glob("*.so"))
+    again = vl.compile(MassSpringDamper(c=91.0), codegen=True)     # a new process would do this
+    again.simulate(t_end=0.1, dt_out=0.01)
+    assert not again._deferred_builds
+    assert [k for k in again._pending_builds if k[0] == "partition"]
+    assert again.refresh_codegen(wait=True) == 0
+    assert len(set(cache.glob("*.so")) - libs) == 1                 # the reconstruction library

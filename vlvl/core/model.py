@@ -499,6 +499,8 @@ class Model:
                 elif built is not None:
                     self._pending_builds = {**getattr(self, "_pending_builds", {}), key: built}
         self._integrators[key] = dae
+        if self._codegen is True and getattr(self, "_deferred_builds", None):
+            self.refresh_codegen()       # the DAE library was cached: the reconstruction's build starts now
         return dae
 
     def _dae_tables(self, dummies, tables):

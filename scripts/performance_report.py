@@ -152,7 +152,8 @@ def render(cur, base, limit, env, args, sha_cur, sha_base):
           "empty cache directory: no compiled model in the model cache (`vlvl.core.model_cache`), no C "
           "library. Then the same in the same process with both caches warm (a new component tree of the "
           "same content: the model cache is keyed by the SHA-256 of the flat model, the options and vlvl's "
-          "code).")
+          "code). Measured alone, after the side-by-side runs above (one user's session: the first simulate "
+          "on one core, gcc on the other).")
         a("")
         a("| figure | current | goal |")
         a("|---|---:|---:|")
@@ -338,7 +339,7 @@ def main(argv=None):
     ap.add_argument("--no-fmu", action="store_true", help="skip the Callisto CS FMU (bench_fmu.py)")
     args = ap.parse_args(argv)
     env = machine()
-    only = "callisto,torn,table,events" + ("" if args.no_cold else ",cold")
+    only = "callisto,torn,table,events"
     sha_cur = subprocess.run(["git", "-C", ROOT, "rev-parse", "--short", "HEAD"], capture_output=True,
                              text=True).stdout.strip() + ("+" if subprocess.run(
                                  ["git", "-C", ROOT, "diff", "--quiet", "HEAD"]).returncode else "")
@@ -366,6 +367,9 @@ def main(argv=None):
         limit = json.load(fh)
     import shutil
     shutil.rmtree(tmp, ignore_errors=True)
+    if not args.no_cold:     # alone, after the others: one user's compile + first run, gcc beside it
+        print("measuring the cold start ...", flush=True)
+        cur.update(_parse(_run(ROOT, [FIGURES, "--only", "cold"])))
     if not args.no_fmu:      # after the others: the FMU export runs gcc on 1.3 MB of generated C
         print("measuring the Callisto CS FMU ...", flush=True)
         limit["fmu"] = _parse(_run(ROOT, [os.path.join(ROOT, "benchmarks", "bench_fmu.py"), "--models", "callisto",

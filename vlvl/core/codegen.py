@@ -408,6 +408,8 @@ def compiled(fn: ca.Function, *, cache_dir: str | os.PathLike | None = None,
 #: library into the cache on success, leaves the compiler's messages in ``compiler.log`` otherwise.
 _BUILDER = """
 import os, shutil, subprocess, sys
+if hasattr(os, "nice"):
+    os.nice(10)          # a background job: the user's simulation goes first on a shared core
 cmd, src, lib, target, tmpdir, timeout = sys.argv[1:-5], *sys.argv[-5:]
 with open(os.path.join(tmpdir, "compiler.log"), "wb") as log:
     try:

@@ -38,7 +38,7 @@ def guard_singular(exprs: list) -> list:
         return orig
     vec = ca.vertcat(*[exprs[k] for k in todo])
     syms = ca.symvar(vec)
-    f = ca.Function("guard", syms, [vec], {"allow_free": True}) if syms else None
+    f = ca.Function("guard", syms, [vec], {"allow_free": True, "max_io": 0}) if syms else None
     if f is None:
         return orig
     n = f.n_instructions()

@@ -169,7 +169,7 @@ def cold_start():
             out["compile_and_first_simulate"] = time.perf_counter() - t0
             if hasattr(model, "refresh_codegen"):
                 model.refresh_codegen(wait=True)
-            out["library_ready"] = time.perf_counter() - t0
+            out["library_ready"] = time.perf_counter() - t0          # gcc started at the end of the run
             out["cc_seconds"] = cg.stats()["compile_seconds"]
             t1 = time.perf_counter()
             model.simulate(**kw)

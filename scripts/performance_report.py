@@ -158,7 +158,7 @@ def render(cur, base, limit, env, args, sha_cur, sha_base):
         a("| figure | current | goal |")
         a("|---|---:|---:|")
         a(f"| compile | {_s(c['compile'])} | |")
-        a(f"| compile + first simulate (runs on the CasADi VM while gcc builds in the background) | "
+        a(f"| compile + first simulate (on the CasADi VM; gcc starts when it ends) | "
           f"{_s(c['compile_and_first_simulate'])} | <= 10 s |")
         a(f"| library ready (from the start of compile) | {_s(c['library_ready'])} | |")
         a(f"| gcc wall | {_s(c['cc_seconds'])} | |")

@@ -492,15 +492,13 @@ class Model:
             if self._codegen == "wait":
                 dae = compiled(dae, derivatives=False)
                 self.refresh_codegen(wait=True)      # the reconstruction, built meanwhile
-            else:        # cached library at once; otherwise built while runs use the CasADi VM
-                built = compile_in_background(dae, start=self._codegen != "cached")
+            else:        # a cached library at once; otherwise built after this run (simulate)
+                built = compile_in_background(dae, start=False)
                 if isinstance(built, ca.Function):
                     dae = built
-                elif built is not None:
-                    self._pending_builds = {**getattr(self, "_pending_builds", {}), key: built}
+                elif built is None and self._codegen is True:
+                    self._deferred_builds = {**getattr(self, "_deferred_builds", {}), key: dae}
         self._integrators[key] = dae
-        if self._codegen is True and getattr(self, "_deferred_builds", None):
-            self.refresh_codegen()       # the DAE library was cached: the reconstruction's build starts now
         return dae
 
     def _dae_tables(self, dummies, tables):
@@ -584,28 +582,34 @@ class Model:
                 if fn is None:
                     continue
                 del pending[key]
-                if key[0] == "partition":       # the reconstruction of the explicitly solved unknowns
-                    self._integrators[key]["reconstruct_eval"] = fn
-                    continue
-                self._integrators[key] = fn
-                dummies = key[1]
-                for k in [k for k in self._integrators if isinstance(k, tuple) and len(k) == 3
-                          and k[0] == dummies and isinstance(k[1], int)]:
-                    del self._integrators[k]
+                self._swap_in(key, fn)
             deferred = getattr(self, "_deferred_builds", {})
             if not deferred or any(k[0] == "dae" for k in pending):
                 break
             from .codegen import compile_in_background
-            for key, fn in list(deferred.items()):       # the DAE libraries are done: next builds
-                del deferred[key]
-                built = compile_in_background(fn, evaluation_only=True)
+            # one compiler at a time: a DAE library first, the reconstructions once those are done
+            dae_keys = [k for k in deferred if k[0] == "dae"]
+            for key in (dae_keys[:1] or list(deferred)):
+                fn = deferred.pop(key)
+                built = compile_in_background(fn, evaluation_only=key[0] != "dae")
                 if isinstance(built, ca.Function):
-                    self._integrators[key]["reconstruct_eval"] = built
+                    self._swap_in(key, built)
                 else:
                     pending[key] = built
-            if not wait:
+            if not wait and not any(k[0] == "dae" for k in deferred):
                 break
         return len(pending) + len(getattr(self, "_deferred_builds", {}))
+
+    def _swap_in(self, key, fn):
+        """Use a compiled library: a reconstruction, or a DAE (its integrators on the VM dropped)."""
+        if key[0] == "partition":           # the reconstruction of the explicitly solved unknowns
+            self._integrators[key]["reconstruct_eval"] = fn
+            return
+        self._integrators[key] = fn
+        dummies = key[1]
+        for k in [k for k in self._integrators if isinstance(k, tuple) and len(k) == 3
+                  and k[0] == dummies and isinstance(k[1], int)]:
+            del self._integrators[k]
 
     def zsolver(self, dummies):
         """Newton solver for the algebraic unknowns given states (consistent re-initialization)."""
@@ -928,7 +932,14 @@ class Model:
                          start=start, rtol=rtol, atol=atol, progress=progress, max_events=max_events,
                          event_rows=event_rows, detect_dt=detect_dt, chunk=chunk, strict_inputs=strict_inputs,
                          ic_horizon=ic_horizon)
-        return sim.run()
+        try:
+            return sim.run()
+        finally:
+            if self._codegen is True and getattr(self, "_deferred_builds", None):
+                # background C builds start after the run, not during it: on a small machine a
+                # compiler beside the run slowed it 1.6-5x (the CPU, and BLAS threads waiting
+                # for a busy core); the next run uses the library once it is built
+                self.refresh_codegen()
 
     # ------------------------------------------------------------ trim and linearization
     def operating_point(self, at=None, **kw):

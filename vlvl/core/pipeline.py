@@ -72,9 +72,10 @@ def compile(component, *, name: str | None = None, codegen: bool | str | None = 
     codegen : bool, "wait" or None
         Compile the DAE functions to C with the system compiler (cached on
         disk by content hash) for faster simulation. ``True``: a cached library is
-        loaded at once; otherwise the compiler runs in the background (a detached
-        process: the interpreter's exit does not wait for it) and runs use the CasADi
-        virtual machine until it is done (``model.refresh_codegen(wait=True)`` waits).
+        loaded at once; otherwise the first run uses the CasADi virtual machine and the
+        compiler starts when it ends (a detached process: the interpreter's exit does not
+        wait for it), so a later run uses the library (``model.refresh_codegen(wait=True)``
+        waits for it).
         ``"wait"``: compile before the first run. ``False``: the CasADi virtual machine.
         Default (None): ``True`` where a C compiler is found, else ``False`` without a
         warning; the environment variable ``VLVL_CODEGEN`` (0 / 1 / wait) overrides the

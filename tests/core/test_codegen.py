@@ -253,10 +253,15 @@ def test_default_compile_builds_in_the_background(cache, monkeypatch):
     from tests.core.models import MassSpringDamper, msd_solution
 
     monkeypatch.delenv("VLVL_CODEGEN", raising=False)
+    generated = []
+    real = codegen.generate_source
+    monkeypatch.setattr(codegen, "generate_source", lambda fn, **kw: generated.append(fn.name()) or real(fn, **kw))
     model = vl.compile(MassSpringDamper(c=123.0))
     assert model._codegen is True
     model.simulate(t_end=0.1, dt_out=0.01)                     # starts the build, runs on the VM
     assert model.refresh_codegen(wait=True) == 0
+    # each library's C code is generated once: at the cache lookup, not again when its build starts
+    assert sorted(generated) == ["dae", "reconstruct"], generated
     res = model.simulate(t_end=1.0, dt_out=0.01)
     dae = [v for k, v in model._integrators.items() if isinstance(k, tuple) and k[0] == "dae"]
     assert dae and all(f.class_name() == "External" for f in dae)

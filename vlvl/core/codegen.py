@@ -75,7 +75,7 @@ from pathlib import Path
 import casadi as ca
 import numpy as np
 
-__all__ = ["BackgroundBuild", "CodegenWarning", "compile_in_background", "compiled", "compiler_available",
+__all__ = ["BackgroundBuild", "CodegenWarning", "DeferredBuild", "compile_in_background", "compiled", "compiler_available",
            "default_cache_dir", "default_mode", "find_compiler", "generate_source", "reset_stats", "stats"]
 
 #: Optimisation flags used unless ``VLVL_CFLAGS`` is set.
@@ -316,7 +316,7 @@ def _target(fn, source, cmd, directory):
 
 
 def compiled(fn: ca.Function, *, cache_dir: str | os.PathLike | None = None,
-             derivatives: bool = True, evaluation_only: bool = False) -> ca.Function:
+             derivatives: bool = True, evaluation_only: bool = False, _generated=None) -> ca.Function:
     """Native-code version of a CasADi function, including its derivatives.
 
     The C code of ``fn`` together with ``jac_<name>``, ``fwd1_<name>`` and
@@ -368,12 +368,16 @@ def compiled(fn: ca.Function, *, cache_dir: str | os.PathLike | None = None,
     use_factories = _is_dae_scheme(fn) and not evaluation_only
     with_deriv = (derivatives or not use_factories) and not evaluation_only
     while True:
-        try:
-            source = generate_source(fn, integrator_factories=use_factories, derivatives=with_deriv,
-                                     evaluation_only=evaluation_only)
-        except Exception as exc:  # noqa: BLE001 - any CasADi failure means: no codegen
-            return _fallback(fn, f"C code generation failed ({exc})")
-        target = _target(fn, source, cmd, directory)
+        if _generated is not None:      # the caller generated this very source already
+            source, target = _generated
+            _generated = None
+        else:
+            try:
+                source = generate_source(fn, integrator_factories=use_factories, derivatives=with_deriv,
+                                         evaluation_only=evaluation_only)
+            except Exception as exc:  # noqa: BLE001 - any CasADi failure means: no codegen
+                return _fallback(fn, f"C code generation failed ({exc})")
+            target = _target(fn, source, cmd, directory)
         if target.exists():
             _STATS["cache_hits"] += 1
         else:
@@ -437,6 +441,7 @@ class BackgroundBuild:
 
     def __init__(self, fn, source, cmd, target, derivatives, evaluation_only=False):
         self.fn, self.target, self.derivatives = fn, target, derivatives
+        self.source = source
         self.evaluation_only = evaluation_only
         self.result = None
         target.parent.mkdir(parents=True, exist_ok=True)
@@ -469,7 +474,8 @@ class BackgroundBuild:
             _STATS["compiles"] += 1
             # the library is in the cache now: load and check it as for a synchronous build
             self.result = compiled(self.fn, cache_dir=self.target.parent, derivatives=self.derivatives,
-                                   evaluation_only=self.evaluation_only)
+                                   evaluation_only=self.evaluation_only, _generated=(self.source, self.target))
+            self.source = None
         return self.result
 
     def poll(self):
@@ -494,14 +500,15 @@ def compile_in_background(fn: ca.Function, *, cache_dir: str | os.PathLike | Non
                           derivatives: bool = False, evaluation_only: bool = False, start: bool = True):
     """Compiled ``fn`` if its library is cached, else a :class:`BackgroundBuild` already running.
 
-    ``start=False`` only looks in the cache: ``None`` instead of starting a build.
+    ``start=False`` only looks in the cache: a :class:`DeferredBuild` (started later with
+    ``.start()``, without generating the code again) instead of starting the compiler.
 
     Returns
     -------
-    casadi.Function, BackgroundBuild or None
+    casadi.Function, BackgroundBuild or DeferredBuild
         The external function (cache hit, loaded at once), ``fn`` itself with a
         :class:`CodegenWarning` (no compiler, code generation failed), the running build, or
-        ``None`` (not cached and ``start=False``).
+        the build not started (not cached and ``start=False``).
     """
     if fn.class_name() == "External":
         return fn
@@ -519,11 +526,29 @@ def compile_in_background(fn: ca.Function, *, cache_dir: str | os.PathLike | Non
     except Exception as exc:  # noqa: BLE001
         return _fallback(fn, f"C code generation failed ({exc})")
     target = _target(fn, source, cmd, directory)
+    build = DeferredBuild(fn, source, cmd, target, directory, derivatives, evaluation_only)
     if target.exists():
-        return compiled(fn, cache_dir=directory, derivatives=derivatives, evaluation_only=evaluation_only)
-    if not start:
-        return None
-    try:
-        return BackgroundBuild(fn, source, cmd, target, derivatives, evaluation_only)
-    except OSError as exc:
-        return _fallback(fn, f"starting the compiler failed ({exc})")
+        return build.start()
+    return build.start() if start else build
+
+
+class DeferredBuild:
+    """A build looked up but not started (``compile_in_background(..., start=False)``): the
+    generated source and the library's place in the cache, so that starting it later does not
+    generate the C code again (about 1 s on the touchdown model)."""
+
+    def __init__(self, fn, source, cmd, target, directory, derivatives, evaluation_only):
+        self.fn, self.source, self.cmd, self.target = fn, source, cmd, target
+        self.directory, self.derivatives, self.evaluation_only = directory, derivatives, evaluation_only
+
+    def start(self):
+        """The compiled function if the library is in the cache by now (another process may
+        have built it), else a running :class:`BackgroundBuild`."""
+        if self.target.exists():
+            return compiled(self.fn, cache_dir=self.directory, derivatives=self.derivatives,
+                            evaluation_only=self.evaluation_only, _generated=(self.source, self.target))
+        try:
+            return BackgroundBuild(self.fn, self.source, self.cmd, self.target, self.derivatives,
+                                   self.evaluation_only)
+        except OSError as exc:
+            return _fallback(self.fn, f"starting the compiler failed ({exc})")

@@ -471,13 +471,13 @@ class Model:
             # built in the background while the DAE library is compiled; background codegen: a
             # cached library is loaded at once, else the build starts once the DAE's has finished
             # (refresh_codegen), so the first runs on the VM compete with one compiler only.
-            from .codegen import compile_in_background
+            from .codegen import DeferredBuild, compile_in_background
             built = compile_in_background(reconstruct, evaluation_only=True, start=self._codegen == "wait")
             if isinstance(built, ca.Function):
                 info["reconstruct_eval"] = built
-            elif built is None:
+            elif isinstance(built, DeferredBuild):
                 if self._codegen != "cached":      # unpickled elsewhere: cached libraries only
-                    self._deferred_builds = {**getattr(self, "_deferred_builds", {}), key: reconstruct}
+                    self._deferred_builds = {**getattr(self, "_deferred_builds", {}), key: built}
             else:
                 self._pending_builds = {**getattr(self, "_pending_builds", {}), key: built}
         return info
@@ -488,7 +488,7 @@ class Model:
             return self._integrators[key]
         dae = self._dae_plain(dummies)
         if self._codegen:
-            from .codegen import compile_in_background, compiled
+            from .codegen import DeferredBuild, compile_in_background, compiled
             if self._codegen == "wait":
                 dae = compiled(dae, derivatives=False)
                 self.refresh_codegen(wait=True)      # the reconstruction, built meanwhile
@@ -496,8 +496,8 @@ class Model:
                 built = compile_in_background(dae, start=False)
                 if isinstance(built, ca.Function):
                     dae = built
-                elif built is None and self._codegen is True:
-                    self._deferred_builds = {**getattr(self, "_deferred_builds", {}), key: dae}
+                elif isinstance(built, DeferredBuild) and self._codegen is True:
+                    self._deferred_builds = {**getattr(self, "_deferred_builds", {}), key: built}
         self._integrators[key] = dae
         return dae
 
@@ -586,12 +586,10 @@ class Model:
             deferred = getattr(self, "_deferred_builds", {})
             if not deferred or any(k[0] == "dae" for k in pending):
                 break
-            from .codegen import compile_in_background
             # one compiler at a time: a DAE library first, the reconstructions once those are done
             dae_keys = [k for k in deferred if k[0] == "dae"]
             for key in (dae_keys[:1] or list(deferred)):
-                fn = deferred.pop(key)
-                built = compile_in_background(fn, evaluation_only=key[0] != "dae")
+                built = deferred.pop(key).start()     # the source generated at the lookup
                 if isinstance(built, ca.Function):
                     self._swap_in(key, built)
                 else:

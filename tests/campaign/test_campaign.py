@@ -58,7 +58,7 @@ def test_samples_depend_on_seed_and_index_only(model):
 
 
 def test_dask_equals_sequential_and_physics(model, client):
-    c = _campaign(model)
+    c = _campaign(model, rtol=1e-8)        # the closed form to 1e-6 (the campaign default is 1e-6)
     seq = c.run(workers=0)
     par = c.run(client=client)
     assert _table(seq) == _table(par)          # bit-identical samples and results

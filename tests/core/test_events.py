@@ -31,7 +31,11 @@ def test_restitution_is_tunable_without_recompiling():
     res = model.simulate(t_end=1.3, dt_out=0.01, params={"e": 0.5})
     impacts = [t for t, d in res.events if "when fired" in d]
     assert np.max(np.abs(np.array(impacts) - bounce_times(len(impacts), e=0.5))) < 1e-8
-    assert model.build_counts == before
+    # nothing recompiled; IDAS integrators are cached per power-of-two chunk length, and the
+    # other horizon may use a length the first run did not
+    after = dict(model.build_counts)
+    assert after.pop("integrators") >= before.pop("integrators")
+    assert after == before and set(after) >= {"dae_functions", "zsolvers"}
 
 
 def test_zeno_is_reported_with_partial_result():

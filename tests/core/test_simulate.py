@@ -92,3 +92,62 @@ def test_summary_and_variables():
     assert units["mass.s"] == "m" and units["spring.f"] == "N"
     assert model.parameters()["spring.c"] == 100.0
     assert "0 = " in str(model.flat)
+
+
+def test_uniform_output_grid_does_not_restart_idas():
+    """IDAS keeps its order and step across output points of one call: the step count of a
+    5 s run on 501 points stays near that of one plain CasADi IDAS call on the same grid (a
+    restart at every point, as rounding of the scaled-time map once caused, doubles it)."""
+    import casadi as ca
+
+    from vlvl.core.simulator import _time_map
+
+    model = vl.compile(MassSpringDamper())
+    res = model.simulate(t_end=5.0, dt_out=0.01)
+    x, v = ca.SX.sym("x"), ca.SX.sym("v")
+    grid = np.arange(1, 501) * 0.01
+    hand = ca.integrator("hand", "idas", {"x": ca.vertcat(x, v), "ode": ca.vertcat(v, -(100.0 * x + 1.0 * v) / 2.0)},
+                         0.0, grid, {"abstol": 1e-10, "reltol": 1e-8})
+    out = hand(x0=[0.1, 0.0])
+    assert np.max(np.abs(np.asarray(out["xf"])[0] - msd_solution(grid))) < 1e-6
+    hand_steps = hand.stats()["nsteps"]
+    calls = res.stats["integrator_calls"]
+    # each call restarts once (order 1, small first step): at most 30 steps per restart allowed
+    assert res.stats["steps"] <= 1.2 * hand_steps + 30 * calls, (res.stats["steps"], hand_steps, calls)
+    # the map is bit-identical on a run of equal spacings and meets every point to rounding
+    tk = np.concatenate([[0.3], 0.3 + 0.01 * np.arange(1, 257)])
+    U = _time_map(tk)
+    assert np.all(U == U[:, :1])
+    assert np.max(np.abs(U[1] + U[0] * np.arange(1, 257) - tk[1:])) < 1e-14
+    # unequal spacings: one column pair per run, every point and end met
+    tk = np.array([0.0, 0.1, 0.2, 0.25, 0.3, 0.7])
+    U = _time_map(tk)
+    assert np.max(np.abs(U[1] + U[0] * np.arange(1, 6) - tk[1:])) < 1e-15
+    assert np.max(np.abs(U[1] + U[0] * np.arange(0, 5) - tk[:-1])) < 1e-15
+    assert len({tuple(c) for c in U.T}) == 3
+
+
+class _RateSwitch(vl.Component):
+    """x' = -k x with k switched from 1 to 3 by a time event at t = 0.37 s."""
+
+    x = vl.Variable(1.0, fixed=True)
+    k = vl.Variable(1.0, discrete=True)
+
+    def equations(self):
+        self.when(self.time >= 0.37, self.assign(self.k, 3.0))
+        self.eq(self.der(self.x), -self.k * self.x)
+
+
+def test_a_stretch_of_any_length_is_one_idas_call():
+    """37 points up to a time event and 63 after it: each stretch is one IDAS call (padded to a
+    power of two with zero-length intervals), not a split into 32 + 4 + 1 restarts."""
+    model = vl.compile(_RateSwitch())
+    res = model.simulate(t_end=1.0, dt_out=0.01)
+    assert [round(t, 12) for t, _ in res.events] == [0.37]
+    assert res.stats["integrator_calls"] <= 3, res.stats["integrator_calls"]     # 37 | 32 + 31
+    t = res.t
+    exact = np.where(t < 0.37, np.exp(-t), np.exp(-0.37) * np.exp(-3.0 * (t - 0.37)))
+    right = np.flatnonzero(np.isclose(t, 0.37))[-1]            # the event's right limit row
+    exact[right] = np.exp(-0.37)
+    assert np.max(np.abs(res["x"] - exact)) < 1e-7
+    assert res["der(x)"][right] == pytest.approx(-3.0 * np.exp(-0.37), rel=1e-7)

@@ -148,7 +148,7 @@ class CoastDown(vl.Component):
 def test_friction_loss_follows_eqs_20_21():
     # PRef = 200 W at wRef = 100 rad/s: tau_ref = 2 N.m; a = 2, w_lin = 0.1 rad/s
     loss = SpeedDependentFrictionLoss(PRef=200.0, wRef=100.0, power_w=2.0, linear=0.001)
-    res = vl.compile(CoastDown(loss)).simulate(t_end=5.0, dt_out=1e-3)
+    res = vl.compile(CoastDown(loss)).simulate(t_end=5.0, dt_out=1e-3, rtol=1e-10)   # closed form to 1e-6
     w, tau = res["speed.w"], res["loss.tau"]
     tau_ref, w_ref, a = 2.0, 100.0, 2.0
     fast = w > 0.1 + 1e-9
@@ -159,7 +159,7 @@ def test_friction_loss_follows_eqs_20_21():
     assert np.min(res["loss.lossPower"]) >= 0.0
     # backward rotation: Eq. 21, the same magnitude with the opposite sign
     back = vl.compile(CoastDown(SpeedDependentFrictionLoss(PRef=200.0, wRef=100.0, power_w=2.0), w0=-100.0))
-    rb = back.simulate(t_end=1.0, dt_out=1e-3)
+    rb = back.simulate(t_end=1.0, dt_out=1e-3, rtol=1e-10)
     assert np.max(np.abs(rb["speed.w"] + 100.0 / (1 + k * 100.0 * rb.t))) < 1e-6
     slow = rb["speed.w"] < -0.1
     assert np.max(np.abs(rb["loss.tau"][slow] - tau_ref * (-rb["speed.w"][slow] / w_ref) ** a)) < 1e-10

@@ -83,8 +83,9 @@ class PushedBlock(vl.Component):
 def test_stick_holds_zero_velocity_below_static_friction():
     # |F| = 14.9 N < f0_max = 1.001*(5 + 10) = 15.015 N: the block stays stuck, friction = applied force
     res = vl.compile(PushedBlock(F=14.9)).simulate(t_end=2.0, dt_out=0.01)
-    assert np.max(np.abs(res["block.v"])) < 1e-30
-    assert np.max(np.abs(res["block.s"])) < 1e-30
+    # stuck to round-off (IDAS interpolates between its steps: 4e-30 m/s, not an exact zero)
+    assert np.max(np.abs(res["block.v"])) < 1e-20
+    assert np.max(np.abs(res["block.s"])) < 1e-20
     assert np.all(res["block.mode"] == 0) and np.all(res["block.locked"] == 1)
     assert np.max(np.abs(res["block.f"] - 14.9)) < 1e-9
 
@@ -107,7 +108,7 @@ def test_hard_stop_resets_velocity_and_holds_position():
     assert np.max(res["block.s"]) <= 0.3 + 1e-9        # overshoot bounded by the event localization
     after = res.t > 2.0
     assert np.all(res["block.s"][after] == pytest.approx(0.3, abs=1e-12))
-    assert np.max(np.abs(res["block.v"][after])) < 1e-30
+    assert np.max(np.abs(res["block.v"][after])) < 1e-20      # round-off of IDAS's interpolation
     assert res.final("block.stopped") == 1
     assert any("when fired in block" in d for _, d in res.events)
 

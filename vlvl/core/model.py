@@ -533,8 +533,13 @@ class Model:
             g, v = pd[off:off + n], pd[off + n:off + 2 * n]
             off += 2 * n
             interp = ca.interpolant(f"input_table_{n}", "linear", [n], 1)
-            val = interp(ca.fmin(ca.fmax(t, g[0]), g[n - 1]), g, v)
-            c1 = ca.jacobian(val, tau) / uu[0] * 0.5 * (tb - ta)      # dt/dtau = uu[0]
+            # value and slope in model time (d/dt, not d/dtau: a padding interval of the call
+            # has dt/dtau = 0)
+            ts, gs, vs = ca.MX.sym("t"), ca.MX.sym("g", n), ca.MX.sym("v", n)
+            vts = interp(ca.fmin(ca.fmax(ts, gs[0]), gs[n - 1]), gs, vs)
+            table = ca.Function(f"input_table_{n}_slope", [ts, gs, vs], [vts, ca.jacobian(vts, ts)])
+            val, slope = table(t, g, v)
+            c1 = slope * 0.5 * (tb - ta)
             pieces += [pd[pos:off_u + ia], val - c1 * s, c1, ca.MX.zeros(DEGREE - 1)]
             pos = off_u + ia + DEGREE + 1
         pieces.append(pd[pos:n_pd])

@@ -41,6 +41,15 @@ from .result import Result
 from .time_events import TimeRelations
 
 _LEVELS = (1, 2, 4, 8, 16, 32, 64, 128, 256, 512, 1024)
+#: Points of the first chunk of a run and of the first chunk after an event (the chunk doubles
+#: while all is quiet), for a fixed state selection. Every IDAS call restarts at order 1 with a
+#: small step (about 40 steps at rtol 1e-8), so short chunks cost restarts; a long chunk after an
+#: event wastes the stretch beyond a state event found in it (localization integrates it again).
+_FIRST_CHUNK, _CHUNK_AFTER_EVENT = 64, 32
+#: The same while the state selection may change (index-reduced, with a choice): the selection
+#: is checked at the end of each chunk, and a long chunk integrates far into a degrading one
+#: (1,700 steps instead of 300 on the first 0.6 s of a Cartesian pendulum with 64 points).
+_FIRST_CHUNK_DYNAMIC, _CHUNK_AFTER_EVENT_DYNAMIC = 16, 16
 
 
 
@@ -53,9 +62,48 @@ def _norm(x) -> float:
     with np.errstate(over="ignore", invalid="ignore"):
         return float(np.linalg.norm(x))
 
+def _time_map(tk, stop_at_points=False):
+    """Columns ``(dt_k, c_k)`` of the scaled-time map ``t = c_k + dt_k * tau`` on the unit intervals
+    ``tau in [k, k + 1]`` between the call's times ``tk`` (start and points).
+
+    CasADi stops IDAS exactly at every output time where the control column changes (the step
+    is cut there; about twice the steps on a pendulum chain at rtol 1e-8) and otherwise
+    interpolates IDAS's polynomial. By default a run of equally spaced points gets bit-identical
+    columns (the run's mean spacing; the map meets each point to rounding and the run's ends
+    exactly), so IDAS steps freely across it. ``stop_at_points``: the map of each interval from
+    its own spacing (columns equal only where rounding makes them so), as before the uniform map
+    existed; kept while the state selection may change (index-reduced models with a choice),
+    whose runs were tuned with it: on a pendulum in Cartesian coordinates the uniform map with
+    long chunks interpolates through the degrading selection at the bottom of the swing
+    (1,700 steps for the first 0.6 s) and leaves a position-constraint residual of 7e-7 at the
+    output points (1e-8 with stops).
+    """
+    n = len(tk) - 1
+    dt = np.diff(tk)
+    if stop_at_points:
+        return np.vstack([dt, tk[:-1] - dt * np.arange(n)])
+    U = np.empty((2, n))
+    tol = 1e-13 * max(1.0, float(np.max(np.abs(tk))))
+    k0 = 0
+    while k0 < n:
+        k1 = k0 + 1
+        while k1 < n and abs(dt[k1] - dt[k0]) <= tol:
+            k1 += 1
+        h = (tk[k1] - tk[k0]) / (k1 - k0)
+        U[0, k0:k1] = h
+        U[1, k0:k1] = tk[k0] - h * k0
+        k0 = k1
+    return U
+
+
 def _level_floor(n):
-    """Largest chunk length in _LEVELS not above n (one cached integrator per length)."""
+    """Largest chunk length in _LEVELS not above n."""
     return max(k for k in _LEVELS if k <= n)
+
+
+def _level_ceil(n):
+    """Smallest chunk length in _LEVELS not below n."""
+    return min(k for k in _LEVELS if k >= n)
 
 
 def _level_below(n):
@@ -133,6 +181,24 @@ def _alg_jacobian(model, dummies, alg_idx) -> ca.Function:
         z = ca.vertcat(*[L.w[int(j)] for j in alg_idx])
         fn = ca.Function("jacobian_z", [L.W, L.P, L.D, L.U, L.t], [ca.jacobian(model._res_expr, z)],
                          ["w", "p", "d", "u", "t"], ["jac"])
+        model._integrators[key] = fn
+    return fn
+
+
+def _projector(model, dummies):
+    """Residual of the implicit algebraic unknowns left to IDAS and its Jacobian with respect to
+    them, functions of ``(x, z, p, d, u, t)`` for one state selection (cached; the Jacobian's
+    structural nonzeros are what the output projection reads)."""
+    key = ("projector", dummies)
+    fn = model._integrators.get(key)
+    if fn is None:
+        L = model.layout
+        info = model.partition_info(dummies)
+        x = ca.vertcat(*[L.w[j] for j in info["states"]]) if info["states"] else ca.SX.sym("no_state", 0)
+        z = ca.vertcat(*[L.w[j] for j in info["zrem"]])
+        args = [x, z, L.P, L.D, L.U, L.t]
+        fn = (ca.Function("z_residual", args, [info["res"]]),
+              ca.Function("z_jacobian", args, [ca.jacobian(info["res"], z)]))
         model._integrators[key] = fn
     return fn
 
@@ -298,7 +364,8 @@ class Simulation:
                 order.sort(key=lambda o: not dict(o).get("suppress_algebraic", False))
             model._integrators[order_key] = order
         self._opts_order = model._integrators[order_key]
-        self.cur_chunk = min(16, self.chunk)
+        self.cur_chunk = min(_FIRST_CHUNK, self.chunk)   # run() sets it once the selection is known
+        self._choice_cache = {}
         self.input_tol = max(1e-3 * self.rtol, 1e-13)
         # outputs
         self.rows_t, self.rows_w, self.rows_d, self.rows_u = [], [], [], []
@@ -480,6 +547,7 @@ class Simulation:
         self._setup_grids()
         self._event_history = {}
         self._choice_cache = {}
+        self.cur_chunk = min(_FIRST_CHUNK_DYNAMIC if self._dynamic_selection() else _FIRST_CHUNK, self.chunk)
         try:
             while t < self.t1 - 1e-14 * max(1.0, abs(self.t1)):
                 plan = self._plan(t, w, d)
@@ -569,7 +637,8 @@ class Simulation:
 
     def _plan(self, t, w, d):
         """Points of the next chunk: detection points up to the next input breakpoint or time event,
-        a power-of-two count (one cached integrator per count), inputs polynomial on the chunk."""
+        any count up to the current chunk length (the IDAS call pads it to a power of two; a
+        power-of-two count while the state selection may change), inputs polynomial on the chunk."""
         tol_t = 1e-14 * max(1.0, abs(t))
         k_te = int(np.searchsorted(self.tevents, t + tol_t, side="right"))
         nxt_te = float(self.tevents[k_te]) if k_te < len(self.tevents) else self.t1
@@ -577,7 +646,9 @@ class Simulation:
         hi = np.searchsorted(self.dgrid, nxt_te - 1e-13 * max(1.0, abs(nxt_te)), side="left")
         rem = self.dgrid[lo:max(lo, hi)]
         pts = np.append(rem, nxt_te) if len(rem) < self.cur_chunk else rem[:self.cur_chunk]
-        pts = pts[:_level_floor(len(pts))]
+        pad = not self._dynamic_selection()      # else: power-of-two chunks, no padding
+        if not pad:
+            pts = pts[:_level_floor(len(pts))]
         while True:   # inputs are polynomials on the chunk: shorten it until they fit
             u, err = self.inputs.vector(t, float(pts[-1]), with_error=True)
             if err <= self.input_tol or len(pts) == 1:
@@ -591,7 +662,7 @@ class Simulation:
         if tr is not None:      # a relation on time alone: an exact time event ends the chunk
             t_ev, crossed_t = tr
             pts = np.append(pts[pts < t_ev - 1e-13 * max(1.0, abs(t_ev))], t_ev)
-            n = _level_floor(len(pts))
+            n = len(pts) if pad else _level_floor(len(pts))
             if n == len(pts):
                 plan.time_event = (t_ev, crossed_t)
                 plan.input_break = plan.input_break and t_ev == float(plan.pts[-1])
@@ -660,7 +731,8 @@ class Simulation:
         if not had_event and complete:
             self.cur_chunk = min(2 * self.cur_chunk, self.chunk, getattr(self, "_ic_chunk_cap", self.chunk))
         else:
-            self.cur_chunk = min(16, self.chunk)
+            self.cur_chunk = min(_CHUNK_AFTER_EVENT_DYNAMIC if self._dynamic_selection() else _CHUNK_AFTER_EVENT,
+                                 self.chunk)
 
     def _describe(self, crossed):
         m = self.m
@@ -754,17 +826,25 @@ class Simulation:
 
     # ------------------------------------------------------------------ integration
     def _call(self, t, w, d, pts, opts=None):
-        """One IDAS call over ``pts`` (scaled time: unit intervals); returns every unknown there."""
+        """One IDAS call over ``pts`` (scaled time: unit intervals); returns every unknown there.
+
+        Integrators are cached per power-of-two count of intervals; a call over fewer points pads
+        the grid with intervals of zero length at its last point (``dt = 0``: the states stand
+        still, IDAS crosses them in a few cheap steps) instead of splitting the stretch into
+        several calls, each of which would restart IDAS.
+        """
         m = self.m
         n = len(pts)
+        n_int = _level_ceil(n)
         info = m.partition_info(self.dummies)
         states, zrem, elim = info["states"], info["zrem"], info["elim"]
-        integ = m.integrator(self.dummies, n, self.opts_key if opts is None else opts, self.tables_key)
+        integ = m.integrator(self.dummies, n_int, self.opts_key if opts is None else opts, self.tables_key)
         tk = np.concatenate([[t], pts])
-        dt = np.diff(tk)
-        c = tk[:-1] - dt * np.arange(n)
         self._call_grid = tk
-        U = np.vstack([dt, c])
+        stops = self._dynamic_selection()
+        U = _time_map(tk, stop_at_points=stops)
+        if n_int > n:
+            U = np.hstack([U, np.vstack([np.zeros(n_int - n), np.full(n_int - n, float(pts[-1]))])])
         pd = np.concatenate([self.p, d, self.u_chunk, self.table_data])
         t_in = _time.perf_counter()
         try:
@@ -778,8 +858,10 @@ class Simulation:
         self.stats["jacobian_evaluations"] += int(st.get("nlinsetups", 0))
         self.stats["integrator_calls"] += 1
         W = np.empty((len(w), n))
-        X = out["xf"].full().reshape(-1, n) if states else np.zeros((0, n))
-        Z = out["zf"].full().reshape(len(zrem), n)
+        X = out["xf"].full().reshape(-1, n_int)[:, :n] if states else np.zeros((0, n))
+        Z = out["zf"].full().reshape(len(zrem), n_int)[:, :n]
+        if zrem and not stops:
+            Z = self._project(X, Z, d, pts)
         W[states, :] = X
         W[zrem, :] = Z
         if elim:
@@ -787,6 +869,83 @@ class Simulation:
             W[elim, :] = self.ev.get(info["reconstruct_eval"], n, (True, True, False, False, um, True))(
                 X, Z, self.p, d, uc, np.asarray(pts, dtype=float))[0].reshape(len(elim), n)
         return W
+
+    def _project(self, X, Z, d, pts):
+        """The implicit algebraic unknowns at the points, re-solved for the states there.
+
+        Between its steps IDAS interpolates; the interpolated algebraic unknowns then satisfy
+        their equations only to the integration tolerance (a tank's mass-moment balance to 3e-8
+        where it holds to 1e-16 at the steps). One Newton step per point, from the interpolated
+        value, makes them consistent with the states (quadratic convergence from an error of the
+        tolerance's size); a point whose residual a step does not reduce keeps the value before it.
+        Dense batched LU up to ``_DENSE_NEWTON`` unknowns; above, a simplified Newton with one
+        sparse LU per chunk (up to three iterations).
+        """
+        n = X.shape[1]
+        m = self.m
+        f_res, f_jac = _projector(m, self.dummies)
+        uc, um = self._u_cols(pts)
+        mapped = (True, True, False, False, um, True)
+        tt = np.asarray(pts, dtype=float)
+        dae = None if self.tables_key else m._dae_function(self.dummies)
+        if dae is not None and dae.class_name() == "External":
+            # the compiled DAE function IDAS uses (its "alg" output): tau = 0, t = c = t_k
+            ev_dae = self.ev.get(dae, n, (False, True, True, False, True))
+            pd = np.concatenate([self.p, d, self.u_chunk])
+            UU = np.vstack([np.ones(n), tt])
+            XD = X if X.shape[0] else np.zeros((1, n))
+
+            def resid(Zc):
+                return ev_dae(0.0, XD, Zc, pd, UU)[1].reshape(-1, n)
+        else:
+            ev_r = self.ev.get(f_res, n, mapped)
+
+            def resid(Zc):
+                return ev_r(X, Zc, self.p, d, uc, tt)[0].reshape(-1, n)
+
+        R = resid(Z)
+        if not np.any(R):
+            return Z
+        nz = Z.shape[0]
+        sp_j = f_jac.sparsity_out(0)
+        rows, cols = np.asarray(sp_j.row()), np.asarray(sp_j.get_col())
+        with np.errstate(all="ignore"):
+            if nz <= _DENSE_NEWTON:
+                NZ = self.ev.get(f_jac, n, mapped).nonzeros_first(X, Z, self.p, d, uc, tt).reshape(n, -1)
+                A = np.zeros((n, nz, nz))
+                A[:, rows, cols] = NZ
+                try:
+                    step = np.linalg.solve(A, -R.T[:, :, None])[:, :, 0].T
+                except np.linalg.LinAlgError:
+                    return Z
+            else:
+                # simplified Newton: one sparse LU (the chunk's middle point) for every point,
+                # a few iterations (the states move little within a chunk)
+                import scipy.sparse as sp
+                import scipy.sparse.linalg as spla
+                colind = np.asarray(sp_j.colind())
+                k = n // 2
+                u_k = uc[:, k] if um else uc
+                nz_k = self.ev.get(f_jac).nonzeros_first(X[:, k], Z[:, k], self.p, d, u_k, tt[k:k + 1])
+                try:
+                    lu = spla.splu(sp.csc_matrix((nz_k, rows, colind), shape=(nz, nz)))
+                except RuntimeError:
+                    return Z
+                Zn, Rn = Z, R
+                goal = 1e-4 * float(np.abs(R).max())       # interpolation error down by four orders
+                for _ in range(3):
+                    Zt = Zn + lu.solve(-Rn)
+                    Rt = resid(Zt)
+                    better = np.isfinite(Zt).all(axis=0) & (np.abs(Rt).max(axis=0) <= np.abs(Rn).max(axis=0))
+                    Zn = np.where(better[None, :], Zt, Zn)
+                    Rn = np.where(better[None, :], Rt, Rn)
+                    if not better.any() or float(np.abs(Rn).max()) <= goal:
+                        break
+                return Zn
+            Zn = Z + step
+            R2 = resid(Zn)
+            ok = np.isfinite(Zn).all(axis=0) & (np.abs(R2).max(axis=0) <= np.abs(R).max(axis=0))
+        return np.where(ok[None, :], Zn, Z)
 
     def _call_robust(self, t, w, d, pts):
         """``_call`` trying the IDAS option sets in order, the last successful one first (sticky,
@@ -857,15 +1016,21 @@ class Simulation:
     def _model_time_text(self, text):
         return model_time_text(text, getattr(self, "_call_grid", None))
 
-    def _first_bad_selection(self, pts, W, d, threshold=0.2):
-        """First grid index where the dummy-derivative choice has become ill-conditioned."""
+    def _dynamic_selection(self):
+        """Whether the current state selection can change during the run (index-reduced, with a
+        choice of dummy derivatives)."""
         red = self.m.reduced
         if not red.index_reduced:
-            return None
+            return False
         key = self.dummies
         if key not in self._choice_cache:
             self._choice_cache[key] = selection_has_choice(red, key)
-        if not self._choice_cache[key]:
+        return self._choice_cache[key]
+
+    def _first_bad_selection(self, pts, W, d, threshold=0.2):
+        """First grid index where the dummy-derivative choice has become ill-conditioned."""
+        red = self.m.reduced
+        if not self._dynamic_selection():
             return None          # every stage is square: nothing to re-select
         for k in range(len(pts)):
             u = self._u_at(float(pts[k]))

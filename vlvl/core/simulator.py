@@ -187,8 +187,9 @@ def _alg_jacobian(model, dummies, alg_idx) -> ca.Function:
 
 def _projector(model, dummies):
     """Residual of the implicit algebraic unknowns left to IDAS and its Jacobian with respect to
-    them, functions of ``(x, z, p, d, u, t)`` for one state selection (cached; the Jacobian's
-    structural nonzeros are what the output projection reads)."""
+    them, functions of ``(x, z, p, d, u, t)`` for one state selection, with the Jacobian's
+    structure ``(rows, cols, colind)`` (cached; its structural nonzeros are what the output
+    projection reads)."""
     key = ("projector", dummies)
     fn = model._integrators.get(key)
     if fn is None:
@@ -197,8 +198,10 @@ def _projector(model, dummies):
         x = ca.vertcat(*[L.w[j] for j in info["states"]]) if info["states"] else ca.SX.sym("no_state", 0)
         z = ca.vertcat(*[L.w[j] for j in info["zrem"]])
         args = [x, z, L.P, L.D, L.U, L.t]
-        fn = (ca.Function("z_residual", args, [info["res"]]),
-              ca.Function("z_jacobian", args, [ca.jacobian(info["res"], z)]))
+        jac = ca.Function("z_jacobian", args, [ca.jacobian(info["res"], z)])
+        sp_j = jac.sparsity_out(0)
+        fn = (ca.Function("z_residual", args, [info["res"]]), jac,
+              (np.asarray(sp_j.row()), np.asarray(sp_j.get_col()), np.asarray(sp_j.colind())))
         model._integrators[key] = fn
     return fn
 
@@ -883,7 +886,7 @@ class Simulation:
         """
         n = X.shape[1]
         m = self.m
-        f_res, f_jac = _projector(m, self.dummies)
+        f_res, f_jac, (rows, cols, colind) = _projector(m, self.dummies)
         uc, um = self._u_cols(pts)
         mapped = (True, True, False, False, um, True)
         tt = np.asarray(pts, dtype=float)
@@ -907,8 +910,6 @@ class Simulation:
         if not np.any(R):
             return Z
         nz = Z.shape[0]
-        sp_j = f_jac.sparsity_out(0)
-        rows, cols = np.asarray(sp_j.row()), np.asarray(sp_j.get_col())
         with np.errstate(all="ignore"):
             if nz <= _DENSE_NEWTON:
                 NZ = self.ev.get(f_jac, n, mapped).nonzeros_first(X, Z, self.p, d, uc, tt).reshape(n, -1)
@@ -923,7 +924,6 @@ class Simulation:
                 # a few iterations (the states move little within a chunk)
                 import scipy.sparse as sp
                 import scipy.sparse.linalg as spla
-                colind = np.asarray(sp_j.colind())
                 k = n // 2
                 u_k = uc[:, k] if um else uc
                 nz_k = self.ev.get(f_jac).nonzeros_first(X[:, k], Z[:, k], self.p, d, u_k, tt[k:k + 1])

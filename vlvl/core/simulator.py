@@ -35,6 +35,7 @@ from .errors import InitializationError, SimulationError, ValidityWarning, VlvlE
 from .index_reduction import select_dummies, selection_has_choice, selection_quality
 from .initialization import solve_initial, start_vector
 from .evaluation import EvaluatorCache
+from .projection import project
 from .inputs import InputSet
 from .recording import OutputPlan, RecordedTable
 from .result import Result
@@ -86,9 +87,8 @@ def _time_map(tk, stop_at_points=False):
     tol = 1e-13 * max(1.0, float(np.max(np.abs(tk))))
     k0 = 0
     while k0 < n:
-        k1 = k0 + 1
-        while k1 < n and abs(dt[k1] - dt[k0]) <= tol:
-            k1 += 1
+        off = np.flatnonzero(np.abs(dt[k0 + 1:] - dt[k0]) > tol)     # the run's end
+        k1 = k0 + 1 + int(off[0]) if off.size else n
         h = (tk[k1] - tk[k0]) / (k1 - k0)
         U[0, k0:k1] = h
         U[1, k0:k1] = tk[k0] - h * k0
@@ -181,27 +181,6 @@ def _alg_jacobian(model, dummies, alg_idx) -> ca.Function:
         z = ca.vertcat(*[L.w[int(j)] for j in alg_idx])
         fn = ca.Function("jacobian_z", [L.W, L.P, L.D, L.U, L.t], [ca.jacobian(model._res_expr, z)],
                          ["w", "p", "d", "u", "t"], ["jac"])
-        model._integrators[key] = fn
-    return fn
-
-
-def _projector(model, dummies):
-    """Residual of the implicit algebraic unknowns left to IDAS and its Jacobian with respect to
-    them, functions of ``(x, z, p, d, u, t)`` for one state selection, with the Jacobian's
-    structure ``(rows, cols, colind)`` (cached; its structural nonzeros are what the output
-    projection reads)."""
-    key = ("projector", dummies)
-    fn = model._integrators.get(key)
-    if fn is None:
-        L = model.layout
-        info = model.partition_info(dummies)
-        x = ca.vertcat(*[L.w[j] for j in info["states"]]) if info["states"] else ca.SX.sym("no_state", 0)
-        z = ca.vertcat(*[L.w[j] for j in info["zrem"]])
-        args = [x, z, L.P, L.D, L.U, L.t]
-        jac = ca.Function("z_jacobian", args, [ca.jacobian(info["res"], z)])
-        sp_j = jac.sparsity_out(0)
-        fn = (ca.Function("z_residual", args, [info["res"]]), jac,
-              (np.asarray(sp_j.row()), np.asarray(sp_j.get_col()), np.asarray(sp_j.colind())))
         model._integrators[key] = fn
     return fn
 
@@ -849,20 +828,21 @@ class Simulation:
         if n_int > n:
             U = np.hstack([U, np.vstack([np.zeros(n_int - n), np.full(n_int - n, float(pts[-1]))])])
         pd = np.concatenate([self.p, d, self.u_chunk, self.table_data])
+        ev = self.ev.get(integ)         # through a function buffer: no DM conversions
         t_in = _time.perf_counter()
         try:
             with self._stderr:
-                out = integ(x0=w[states] if states else np.zeros(1), z0=w[zrem], p=pd, u=U)
+                xf, zf = ev(w[states] if states else np.zeros(1), w[zrem], pd, U)[:2]
         finally:
             self.stats["time_in_idas"] += _time.perf_counter() - t_in
-        st = integ.stats()
+        st = ev.buf.stats()
         self.stats["steps"] += int(st.get("nsteps", 0))
         self.stats["residual_evaluations"] += int(st.get("nfevals", 0))
         self.stats["jacobian_evaluations"] += int(st.get("nlinsetups", 0))
         self.stats["integrator_calls"] += 1
         W = np.empty((len(w), n))
-        X = out["xf"].full().reshape(-1, n_int)[:, :n] if states else np.zeros((0, n))
-        Z = out["zf"].full().reshape(len(zrem), n_int)[:, :n]
+        X = xf.reshape(-1, n_int)[:, :n] if states else np.zeros((0, n))
+        Z = zf.reshape(len(zrem), n_int)[:, :n]
         if zrem and not stops:
             Z = self._project(X, Z, d, pts)
         W[states, :] = X
@@ -874,78 +854,15 @@ class Simulation:
         return W
 
     def _project(self, X, Z, d, pts):
-        """The implicit algebraic unknowns at the points, re-solved for the states there.
-
-        Between its steps IDAS interpolates; the interpolated algebraic unknowns then satisfy
-        their equations only to the integration tolerance (a tank's mass-moment balance to 3e-8
-        where it holds to 1e-16 at the steps). One Newton step per point, from the interpolated
-        value, makes them consistent with the states (quadratic convergence from an error of the
-        tolerance's size); a point whose residual a step does not reduce keeps the value before it.
-        Dense batched LU up to ``_DENSE_NEWTON`` unknowns; above, a simplified Newton with one
-        sparse LU per chunk (up to three iterations).
-        """
-        n = X.shape[1]
+        """The implicit algebraic unknowns at the points, re-solved for the states there
+        (:func:`vlvl.core.projection.project`; the compiled DAE's residual where codegen built it)."""
         m = self.m
-        f_res, f_jac, (rows, cols, colind) = _projector(m, self.dummies)
         uc, um = self._u_cols(pts)
-        mapped = (True, True, False, False, um, True)
-        tt = np.asarray(pts, dtype=float)
         dae = None if self.tables_key else m._dae_function(self.dummies)
-        if dae is not None and dae.class_name() == "External":
-            # the compiled DAE function IDAS uses (its "alg" output): tau = 0, t = c = t_k
-            ev_dae = self.ev.get(dae, n, (False, True, True, False, True))
-            pd = np.concatenate([self.p, d, self.u_chunk])
-            UU = np.vstack([np.ones(n), tt])
-            XD = X if X.shape[0] else np.zeros((1, n))
-
-            def resid(Zc):
-                return ev_dae(0.0, XD, Zc, pd, UU)[1].reshape(-1, n)
-        else:
-            ev_r = self.ev.get(f_res, n, mapped)
-
-            def resid(Zc):
-                return ev_r(X, Zc, self.p, d, uc, tt)[0].reshape(-1, n)
-
-        R = resid(Z)
-        if not np.any(R):
-            return Z
-        nz = Z.shape[0]
-        with np.errstate(all="ignore"):
-            if nz <= _DENSE_NEWTON:
-                NZ = self.ev.get(f_jac, n, mapped).nonzeros_first(X, Z, self.p, d, uc, tt).reshape(n, -1)
-                A = np.zeros((n, nz, nz))
-                A[:, rows, cols] = NZ
-                try:
-                    step = np.linalg.solve(A, -R.T[:, :, None])[:, :, 0].T
-                except np.linalg.LinAlgError:
-                    return Z
-            else:
-                # simplified Newton: one sparse LU (the chunk's middle point) for every point,
-                # a few iterations (the states move little within a chunk)
-                import scipy.sparse as sp
-                import scipy.sparse.linalg as spla
-                k = n // 2
-                u_k = uc[:, k] if um else uc
-                nz_k = self.ev.get(f_jac).nonzeros_first(X[:, k], Z[:, k], self.p, d, u_k, tt[k:k + 1])
-                try:
-                    lu = spla.splu(sp.csc_matrix((nz_k, rows, colind), shape=(nz, nz)))
-                except RuntimeError:
-                    return Z
-                Zn, Rn = Z, R
-                goal = 1e-4 * float(np.abs(R).max())       # interpolation error down by four orders
-                for _ in range(3):
-                    Zt = Zn + lu.solve(-Rn)
-                    Rt = resid(Zt)
-                    better = np.isfinite(Zt).all(axis=0) & (np.abs(Rt).max(axis=0) <= np.abs(Rn).max(axis=0))
-                    Zn = np.where(better[None, :], Zt, Zn)
-                    Rn = np.where(better[None, :], Rt, Rn)
-                    if not better.any() or float(np.abs(Rn).max()) <= goal:
-                        break
-                return Zn
-            Zn = Z + step
-            R2 = resid(Zn)
-            ok = np.isfinite(Zn).all(axis=0) & (np.abs(R2).max(axis=0) <= np.abs(R).max(axis=0))
-        return np.where(ok[None, :], Zn, Z)
+        if dae is not None and dae.class_name() != "External":
+            dae = None
+        pd = np.concatenate([self.p, d, self.u_chunk]) if dae is not None else None
+        return project(m, self.dummies, self.ev, X, Z, self.p, d, uc, um, np.asarray(pts, dtype=float), dae, pd)
 
     def _call_robust(self, t, w, d, pts):
         """``_call`` trying the IDAS option sets in order, the last successful one first (sticky,

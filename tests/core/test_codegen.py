@@ -269,6 +269,34 @@ def test_default_compile_builds_in_the_background(cache, monkeypatch):
 
 
 @needs_cc
+def test_a_long_run_builds_the_c_beside_it_and_switches(cache, monkeypatch):
+    """Background codegen: a run still going after ``BUILD_DURING_RUN_AFTER`` starts the deferred
+    build and continues on the compiled functions once it is done (the poll made blocking here,
+    so the switch comes at the second chunk); the solution is continuous across the switch."""
+    import vlvl as vl
+    from tests.core.models import MassSpringDamper, msd_solution
+    from vlvl.core import simulator
+
+    monkeypatch.delenv("VLVL_CODEGEN", raising=False)
+    monkeypatch.setattr(simulator, "BUILD_DURING_RUN_AFTER", 0.0)
+    monkeypatch.setattr(simulator, "BUILD_POLL_INTERVAL", 0.0)
+    monkeypatch.setattr(codegen.BackgroundBuild, "poll", lambda self: self.wait())
+    model = vl.compile(MassSpringDamper(c=321.0))
+    assert model._codegen is True
+    res = model.simulate(t_end=5.0, dt_out=0.01)
+    started, switched = res.stats["codegen_started_at"], res.stats["codegen_in_use_from"]
+    assert started is not None and switched is not None and 0.0 < started < switched < 5.0, (started, switched)
+    dae = [v for k, v in model._integrators.items() if isinstance(k, tuple) and k[0] == "dae"]
+    assert dae and all(f.class_name() == "External" for f in dae)
+    assert np.max(np.abs(res["mass.s"] - msd_solution(res.t, c=321.0))) < 1e-6
+    # a short run (the default threshold) leaves the build for after it
+    monkeypatch.undo()
+    monkeypatch.delenv("VLVL_CODEGEN", raising=False)
+    res = vl.compile(MassSpringDamper(c=322.0)).simulate(t_end=0.5, dt_out=0.01)
+    assert res.stats["codegen_started_at"] is None
+
+
+@needs_cc
 def test_unpickled_model_uses_cached_libraries_and_never_starts_a_compiler(cache, monkeypatch):
     import pickle
     import vlvl as vl

@@ -56,6 +56,14 @@ _FIRST_CHUNK_DYNAMIC, _CHUNK_AFTER_EVENT_DYNAMIC = 16, 16
 
 #: Algebraic systems up to this size are re-solved after events with a dense LU.
 _DENSE_NEWTON = 120
+#: Wall time (s) after which a run on the CasADi virtual machine starts the model's deferred C
+#: builds (background code generation, ``codegen=True``) beside it and switches to the compiled
+#: functions as each is built. A shorter run leaves the compiler for after it (beside a run it
+#: slowed it 1.6-5x on a small machine); a long one gains: the first run of the touchdown
+#: scenario takes about 13 minutes on the VM against about 4 compiled.
+BUILD_DURING_RUN_AFTER = 30.0
+#: Wall time (s) between two polls of those builds.
+BUILD_POLL_INTERVAL = 0.5
 
 
 def _norm(x) -> float:
@@ -356,7 +364,8 @@ class Simulation:
         self.stats = {"steps": 0, "residual_evaluations": 0, "jacobian_evaluations": 0, "integrator_calls": 0,
                       "events": 0, "state_events": 0, "time_events": 0, "event_iterations": 0,
                       "state_reselections": 0, "robust_calls": 0, "option_fallbacks": 0, "calc_ic_shortenings": 0,
-                      "silent_relation_updates": 0, "input_breakpoints": 0, "short_restarts": 0, "time_in_idas": 0.0}
+                      "silent_relation_updates": 0, "input_breakpoints": 0, "short_restarts": 0, "time_in_idas": 0.0,
+                      "codegen_started_at": None, "codegen_in_use_from": None}
         L = model.layout
         self.nv, self.nr, self.nc = len(L.dv), len(L.r), len(L.c)
         self.strict = model.relation_strict
@@ -520,6 +529,9 @@ class Simulation:
         (event iteration at a state or time event) and :meth:`_adapt` (next chunk length).
         """
         wall0 = _time.perf_counter()
+        self._blas_limit = None
+        if getattr(self.m, "_pending_builds", None):
+            self._limit_blas()             # a compiler of this model runs beside the run
         w, d, u, dummies = self.initialize()
         self.dummies = dummies
         self.u_chunk = u
@@ -556,6 +568,7 @@ class Simulation:
                     w, d = self._state_event(te, we, d, self._u_at(te), crossed)
                     t = te
                 self._adapt(t, w, d, hit is not None, complete, plan.selection_ok)
+                self._codegen_tick(t, wall0)
                 self.progress.update(t)
         except SimulationError:
             raise
@@ -563,6 +576,8 @@ class Simulation:
             self._fail(str(exc), t, w, d, u, exc)
         finally:
             self._close_stderr()
+            if self._blas_limit is not None:
+                self._blas_limit.restore_original_limits()
         self.progress.close()
         self.stats["wall_time"] = _time.perf_counter() - wall0
         self.stats["real_time_factor"] = (self.t1 - self.t0) / self.stats["wall_time"] \
@@ -571,6 +586,34 @@ class Simulation:
         self._check_outputs(res)
         self._check_validity(res)
         return res
+
+    def _codegen_tick(self, t, wall0):
+        """A long run with background code generation builds the C beside it and uses each library
+        from the next chunk on (:data:`BUILD_DURING_RUN_AFTER`, :data:`BUILD_POLL_INTERVAL`)."""
+        m = self.m
+        if m._codegen is not True:
+            return
+        now = _time.perf_counter()
+        if now - wall0 < BUILD_DURING_RUN_AFTER or now < getattr(self, "_next_codegen_poll", 0.0):
+            return
+        self._next_codegen_poll = now + BUILD_POLL_INTERVAL
+        if not (getattr(m, "_pending_builds", None) or getattr(m, "_deferred_builds", None)):
+            return
+        if self.stats.get("codegen_started_at") is None:
+            self.stats["codegen_started_at"] = t
+            self._limit_blas()
+        before = m._dae_function(self.dummies)
+        m.refresh_codegen()          # starts the deferred builds (one compiler), swaps in the finished
+        if m._dae_function(self.dummies) is not before and self.stats.get("codegen_in_use_from") is None:
+            self.stats["codegen_in_use_from"] = t
+
+    def _limit_blas(self):
+        """One BLAS thread for the rest of the run: beside a compiler on a small machine a
+        multithreaded BLAS call (the dense QR of the state selection's quality) waits for the busy
+        core; on the touchdown one chunk took 30 s instead of 0.6 s."""
+        if self._blas_limit is None:
+            from threadpoolctl import threadpool_limits
+            self._blas_limit = threadpool_limits(limits=1, user_api="blas")
 
     def _check_validity(self, res):
         """Declared validity ranges (``Component.valid_range``) on the recorded rows: every excursion in

@@ -218,6 +218,23 @@ def selection_has_choice(red: ReducedDAE, dummies: frozenset) -> bool:
     return False
 
 
+def selection_stages(red: ReducedDAE, dummies: frozenset) -> list:
+    """The ``(H, z)`` blocks (constraint equations, candidate unknowns) that
+    :func:`selection_quality` reads for this selection, in its order (they depend on the selection
+    only, not on the point)."""
+    H = [i for i in range(len(red.equations)) if red.eq_deriv[i] < 0 and red.eq_parent[i] >= 0]
+    z = sorted({j for i in H for j in red.inc[i] if red.var_deriv[j] < 0})
+    out = []
+    while H:
+        out.append((H, z))
+        M = [j for j in z if j in dummies]
+        if len(M) != len(H):
+            break
+        H = [red.eq_parent[i] for i in H if red.eq_parent[red.eq_parent[i]] >= 0]
+        z = [red.var_parent[j] for j in M]
+    return out
+
+
 def selection_quality(red: ReducedDAE, dummies: frozenset, jac_at_point) -> float:
     """Ratio (<= 1) of the chosen blocks' conditioning to the best available; small means re-select."""
     H = [i for i in range(len(red.equations)) if red.eq_deriv[i] < 0 and red.eq_parent[i] >= 0]

@@ -32,7 +32,7 @@ import numpy as np
 import scipy.linalg
 
 from .errors import InitializationError, SimulationError, ValidityWarning, VlvlError, ZenoError
-from .index_reduction import select_dummies, selection_has_choice, selection_quality
+from .index_reduction import select_dummies, selection_has_choice, selection_quality, selection_stages
 from .initialization import solve_initial, start_vector
 from .evaluation import EvaluatorCache
 from .projection import project
@@ -191,6 +191,25 @@ def _alg_jacobian(model, dummies, alg_idx) -> ca.Function:
                          ["w", "p", "d", "u", "t"], ["jac"])
         model._integrators[key] = fn
     return fn
+
+
+def _stage_jacobian(model, dummies):
+    """Jacobian of the constraint rows with respect to the candidate columns that the
+    state-selection check of ``dummies`` reads (:func:`selection_stages`), as one dense function
+    of ``(w, p, d, u, t)``, with those rows and columns (cached)."""
+    key = ("stage_jacobian", dummies)
+    hit = model._integrators.get(key)
+    if hit is None:
+        L = model.layout
+        stages = selection_stages(model.reduced, dummies)
+        rows = sorted({i for H, _ in stages for i in H})
+        cols = sorted({j for _, z in stages for j in z})
+        res = ca.vertcat(*[model._res_expr[i] for i in rows])
+        jac = ca.densify(ca.jacobian(res, ca.vertcat(*[L.W[j] for j in cols])))
+        fn = ca.Function("selection_blocks", [L.W, L.P, L.D, L.U, L.t], [jac], ["w", "p", "d", "u", "t"], ["jac"])
+        hit = (fn, rows, cols)
+        model._integrators[key] = hit
+    return hit
 
 
 def _evaluators(model) -> EvaluatorCache:
@@ -992,10 +1011,22 @@ class Simulation:
         red = self.m.reduced
         if not self._dynamic_selection():
             return None          # every stage is square: nothing to re-select
-        for k in range(len(pts)):
-            u = self._u_at(float(pts[k]))
-            q = selection_quality(red, self.dummies, self._jac_fn(W[:, k], d, u, pts[k]))
-            if q < threshold:
+        fn, rows, cols = _stage_jacobian(self.m, self.dummies)
+        n = len(pts)
+        uc, um = self._u_cols(pts)
+        # the blocks of every point in one call (a function of the constraint rows and candidate
+        # columns only, not the model's whole Jacobian at each point)
+        nc = len(cols)
+        B = self.ev.get(fn, n, (True, False, False, um, True))(W, self.p, d, uc, np.asarray(pts, dtype=float))[0]
+        B = B.reshape(len(rows), nc * n)                      # point k: columns k*nc .. (k+1)*nc
+        ri = {i: k for k, i in enumerate(rows)}
+        ci = {j: k for k, j in enumerate(cols)}
+        for k in range(n):
+            Bk = B[:, k * nc:(k + 1) * nc]
+
+            def at(H, z, Bk=Bk):
+                return Bk[np.ix_([ri[i] for i in H], [ci[j] for j in z])]
+            if selection_quality(red, self.dummies, at) < threshold:
                 return k
         return None
 

@@ -248,7 +248,7 @@ def selection_quality(red: ReducedDAE, dummies: frozenset, jac_at_point) -> floa
         if len(cols) != len(H):
             return 0.0
         if len(z) > len(H):
-            _, R, piv = scipy.linalg.qr(Gs, pivoting=True, mode="economic")
+            R, _ = scipy.linalg.qr(Gs, pivoting=True, mode="r", check_finite=False)
             best = np.abs(np.prod(np.diag(R)[:len(H)]))
             sub = Gs[:, cols]
             have = abs(np.linalg.det(sub)) if sub.shape[0] == sub.shape[1] else 0.0

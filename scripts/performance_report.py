@@ -298,7 +298,9 @@ WHERE = [
     "point, about twice the steps of one call on the same grid (pendulum chain N = 2: 2,073 steps against 810 "
     "by hand; callisto-slosh 13,328 steps and 5,702 Jacobian setups). Equal spacings now give bit-identical "
     "columns and IDAS steps freely, interpolating at the output points (the implicit algebraic unknowns "
-    "there are re-solved for the interpolated states: a batched Newton step, so identities such as a "
+    "there are re-solved for the interpolated states (`vlvl.core.projection`: an exact batched Newton step up "
+    "to 32 unknowns; above, three simplified Newton steps with one Jacobian per 8-point segment, the "
+    "residuals and sparse QR solves of a whole chunk in one CasADi call), so identities such as a "
     "tank's mass-moment balance hold to round-off, not to the 3e-8 of the interpolation); a stretch of any length is one "
     "call, padded to the cached power-of-two integrator with zero-length intervals (`dt = 0`: the states "
     "stand still) instead of a split into several restarting calls; chunks start at 64 points (32 after "
@@ -310,6 +312,17 @@ WHERE = [
     "consistent re-solve of the algebraic unknowns (dense LU up to 120 unknowns, sparse above), an IDAS restart). A few milliseconds per "
     "event: far from the 5,000 time events per second goal, which needs the event iteration and the restart in "
     "compiled code.",
+    "* **The touchdown** is bound by IDAS, not by Python: about 70 % of a compiled run is inside the "
+    "integrator calls. Its steps are dominated by restarts: every IDAS call restarts at order 1 with a small "
+    "step and a new Jacobian at nearly every step of the ramp-up, and the penalty contact and stick/slip feet "
+    "make an event every few milliseconds of contact, each localized in about six calls (a 16-point "
+    "sub-grid, then secant brackets) and followed by a restart. Its compiled Jacobian (`jacF`, 8,400 "
+    "nonzeros) costs about 40 residual evaluations, so the Jacobian setups are most of IDAS's time. Two "
+    "ways to fewer calls were tried and not kept: localization sub-grids without stops at the points, and "
+    "a cubic-Hermite root estimate that ends a localization one or two calls earlier; both move the event "
+    "states by about 1e-8 s (within the integration error), and the run after the events then took 4 to 6 "
+    "times the steps. The first run of a long scenario on a cold cache builds the C beside it from 30 s "
+    "of wall time on and switches to it (the flagship's first run: about half the VM-only time).",
     "* **Callables as inputs** are interpolated per chunk (degree-5 Chebyshev, error below 1e-3 rtol); fast "
     "signals shorten the chunks, so a callable input costs as much as a dense table.",
     "* **Removed overhead** (cProfile of the baseline: `_result` 19 %, `dm_to_numpy` 15 %, `_detect` 14 %, "

@@ -83,7 +83,9 @@ def callisto(codegen, repeat, t_end=None, tearing=False):
             t0 = time.perf_counter()
             res = model.simulate(**kw)
             walls.append(time.perf_counter() - t0)
-            idas.append(_TimedIntegrator.total)
+            # the simulator's own account where it keeps one (it calls IDAS through a function
+            # buffer, past this proxy); the proxy's total in trees without it
+            idas.append(res.stats.get("time_in_idas") or _TimedIntegrator.total)
     k = sorted(range(len(walls)), key=lambda i: walls[i])[len(walls) // 2]
     st = res.stats
     return {"wall": walls[k], "walls": walls, "idas": idas[k], "wall_over_idas": walls[k] / idas[k],

@@ -101,8 +101,8 @@ def render(cur, base, limit, env, args, sha_cur, sha_base):
     a("## callisto-slosh (50 s, 23 states)")
     a("")
     a("Steady `model.simulate()` (the model compiled and run once before; median of the repeats). "
-      "\"inside IDAS\" is the wall time of the integrator calls (a proxy around `Model.integrator`, the "
-      "same in both trees).")
+      "\"inside IDAS\" is the wall time of the integrator calls (`res.stats[\"time_in_idas\"]`, taken "
+      "around each call; a proxy around `Model.integrator` in a tree that does not keep it).")
     a("")
     a("| figure | baseline plain | current plain | baseline codegen | current codegen |")
     a("|---|---:|---:|---:|---:|")

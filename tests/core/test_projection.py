@@ -76,8 +76,16 @@ def test_projection_keeps_points_it_cannot_improve():
     X = np.ones((1, n))
     Z = np.full((48, n), np.nan)
     assert np.all(np.isnan(projection.project(model, dummies, ev, X, Z, p, d, u, False, tt)))
-    # a good guess is improved, a bad column (NaN) is kept beside it
+    # a good guess is improved, a bad column (NaN, the middle of its 8-point segment) is kept
+    # beside it; its segment borrows the other segment's Jacobian
+    n = 16
+    X, tt = np.ones((1, n)), np.linspace(0.0, 1.0, n)
     Z = np.full((48, n), 0.8)
-    Z[:, 2] = np.nan
+    Z[:, 4] = np.nan
     out = projection.project(model, dummies, ev, X, Z, p, d, u, False, tt)
-    assert np.all(np.isnan(out[:, 2])) and np.all(np.isfinite(np.delete(out, 2, axis=1)))
+    assert np.all(np.isnan(out[:, 4])) and np.all(np.isfinite(np.delete(out, 4, axis=1)))
+    f_res = projection.projector(model, dummies)[0]
+    for k in (0, 3, 5, 7, 8, 15):
+        r0 = np.abs(np.asarray(f_res(X[:, k], Z[:, k], p, d, u, tt[k]))).max()
+        r = np.abs(np.asarray(f_res(X[:, k], out[:, k], p, d, u, tt[k]))).max()
+        assert r < 1e-2 * r0, (k, r, r0)       # three chord steps from far (0.54): improved

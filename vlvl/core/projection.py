@@ -39,7 +39,7 @@ LINSOL = "qr"
 def projector(model, dummies):
     """Residual of the implicit algebraic unknowns left to IDAS and its Jacobian with respect to
     them, functions of ``(x, z, p, d, u, t)`` for one state selection, with the Jacobian's
-    structure ``(rows, cols, colind)`` (cached on the model)."""
+    structure ``(rows, cols)`` (cached on the model)."""
     key = ("projector", dummies)
     fn = model._integrators.get(key)
     if fn is None:
@@ -51,7 +51,7 @@ def projector(model, dummies):
         jac = ca.Function("z_jacobian", args, [ca.jacobian(info["res"], z)])
         sp_j = jac.sparsity_out(0)
         fn = (ca.Function("z_residual", args, [info["res"]]), jac,
-              (np.asarray(sp_j.row()), np.asarray(sp_j.get_col()), np.asarray(sp_j.colind())))
+              (np.asarray(sp_j.row()), np.asarray(sp_j.get_col())))
         model._integrators[key] = fn
     return fn
 
@@ -150,7 +150,7 @@ def project(model, dummies, ev, X, Z, p, d, uc, um, tt, dae=None, pd=None):
     """
     n = X.shape[1]
     nz = Z.shape[0]
-    f_res, f_jac, (rows, cols, colind) = projector(model, dummies)
+    f_res, f_jac, (rows, cols) = projector(model, dummies)
     mapped = (True, True, False, False, um, True)
     with np.errstate(all="ignore"):
         if nz <= DENSE_PROJECTION:
@@ -170,8 +170,14 @@ def project(model, dummies, ev, X, Z, p, d, uc, um, tt, dae=None, pd=None):
             u_k = uc[:, ks] if um else uc
             jac = ev.get(f_jac, len(ks), mapped).nonzeros_first(X[:, ks], Z[:, ks], p, d, u_k, tt[ks])
             jac = jac.reshape(len(ks), -1).T
-            if not np.all(np.isfinite(jac)):
+            good = np.flatnonzero(np.isfinite(jac).all(axis=0))
+            if not good.size:
                 return Z
+            if good.size < len(ks):
+                # a segment whose middle is not finite borrows the nearest finite Jacobian (a
+                # chord step; its points are kept unless their residual falls)
+                near = good[np.abs(good[None, :] - np.arange(len(ks))[:, None]).argmin(axis=1)]
+                jac = jac[:, near]
             fn = _newton_function(model, dummies, n, dae, um)
             try:
                 Zn, R, R1 = ev.get(fn)(X, Z, p, d, uc, tt.reshape(1, -1), pd if dae is not None else np.zeros(0), jac)

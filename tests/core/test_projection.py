@@ -89,3 +89,37 @@ def test_projection_keeps_points_it_cannot_improve():
         r0 = np.abs(np.asarray(f_res(X[:, k], Z[:, k], p, d, u, tt[k]))).max()
         r = np.abs(np.asarray(f_res(X[:, k], out[:, k], p, d, u, tt[k]))).max()
         assert r < 1e-2 * r0, (k, r, r0)       # three chord steps from far (0.54): improved
+
+
+class ProductRing(CubicRing):
+    """A ring whose Jacobian vanishes at y = 0: y_i^3 + 0.1 y_i y_{i+1} = (1 + 0.01 i) x."""
+
+    def equations(self):
+        n = self._n
+        self.eq(self.der(self.x), -0.5 * self.x + ca.cos(3.0 * self.time))
+        for i in range(n):
+            yi = self.y[i]
+            self.eq(yi ** 3 + 0.1 * yi * self.y[(i + 1) % n], (1.0 + 0.01 * i) * self.x)
+
+
+def test_dense_projection_keeps_a_singular_point_and_improves_the_others():
+    """Up to 32 unknowns the Newton step is one batched dense solve; a point whose Jacobian is
+    exactly singular (here y = 0, where every entry vanishes) is kept as it is and the other
+    points of the chunk are still improved (one singular matrix used to fail the whole batch)."""
+    model = vl.compile(ProductRing(8))
+    dummies = model.default_dummies
+    from vlvl.core.evaluation import EvaluatorCache
+    ev = EvaluatorCache()
+    n, L = 6, model.layout
+    p, d, u = model.parameter_vector(None), np.zeros(L.nd), np.zeros(L.U.numel())
+    tt = np.linspace(0.0, 1.0, n)
+    X = np.ones((1, n))
+    Z = np.full((8, n), 0.95)
+    Z[:, 2] = 0.0
+    out = projection.project(model, dummies, ev, X, Z, p, d, u, False, tt)
+    assert np.array_equal(out[:, 2], Z[:, 2])
+    f_res = projection.projector(model, dummies)[0]
+    for k in (0, 1, 3, 4, 5):
+        r0 = np.abs(np.asarray(f_res(X[:, k], Z[:, k], p, d, u, tt[k]))).max()
+        r = np.abs(np.asarray(f_res(X[:, k], out[:, k], p, d, u, tt[k]))).max()
+        assert r < 0.2 * r0, (k, r, r0)       # one exact Newton step from 0.95 (root near 0.96)

@@ -161,9 +161,16 @@ def project(model, dummies, ev, X, Z, p, d, uc, um, tt, dae=None, pd=None):
             A = np.zeros((n, nz, nz))
             A[:, rows, cols] = NZ
             try:
-                Zn = Z + np.linalg.solve(A, -R.T[:, :, None])[:, :, 0].T
+                S = np.linalg.solve(A, -R.T[:, :, None])[:, :, 0]
             except np.linalg.LinAlgError:
-                return Z
+                # one singular point fails the batch: solve point by point, keep the singular ones
+                S = np.full((n, nz), np.nan)
+                for k in range(n):
+                    try:
+                        S[k] = np.linalg.solve(A[k], -R[:, k])
+                    except np.linalg.LinAlgError:
+                        pass
+            Zn = Z + S.T
             R1 = ev.get(f_res, n, mapped)(X, Zn, p, d, uc, tt)[0].reshape(-1, n)
         else:
             ks = [k for _, _, k in _segments(n)]

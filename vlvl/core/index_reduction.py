@@ -235,26 +235,26 @@ def selection_stages(red: ReducedDAE, dummies: frozenset) -> list:
     return out
 
 
-def selection_quality(red: ReducedDAE, dummies: frozenset, jac_at_point) -> float:
-    """Ratio (<= 1) of the chosen blocks' conditioning to the best available; small means re-select."""
-    H = [i for i in range(len(red.equations)) if red.eq_deriv[i] < 0 and red.eq_parent[i] >= 0]
+def selection_quality(red: ReducedDAE, dummies: frozenset, jac_at_point, stages=None) -> float:
+    """Ratio (<= 1) of the chosen blocks' conditioning to the best available; small means re-select.
+
+    ``jac_at_point(H, z)`` gives the Jacobian block of the equations ``H`` with respect to the
+    unknowns ``z`` at the point; ``stages`` are :func:`selection_stages` of this selection (computed
+    here when not given: a caller judging many points passes them once)."""
+    stages = selection_stages(red, dummies) if stages is None else stages
     worst = 1.0
-    z = sorted({j for i in H for j in red.inc[i] if red.var_deriv[j] < 0})
-    while H:
-        G = np.atleast_2d(jac_at_point(H, z))
-        scale = np.array([red.unknowns[j].nominal or 1.0 for j in z])
-        Gs = G * scale[None, :]
+    for H, z in stages:
         cols = [c for c, j in enumerate(z) if j in dummies]
         if len(cols) != len(H):
             return 0.0
         if len(z) > len(H):
+            G = np.atleast_2d(jac_at_point(H, z))
+            scale = np.array([red.unknowns[j].nominal or 1.0 for j in z])
+            Gs = G * scale[None, :]
             R, _ = scipy.linalg.qr(Gs, pivoting=True, mode="r", check_finite=False)
             best = np.abs(np.prod(np.diag(R)[:len(H)]))
             sub = Gs[:, cols]
             have = abs(np.linalg.det(sub)) if sub.shape[0] == sub.shape[1] else 0.0
             if best > 0:
                 worst = min(worst, have / best)
-        M = [z[c] for c in cols]
-        H = [red.eq_parent[i] for i in H if red.eq_parent[red.eq_parent[i]] >= 0]
-        z = [red.var_parent[j] for j in M]
     return worst

@@ -207,7 +207,7 @@ def _stage_jacobian(model, dummies):
         res = ca.vertcat(*[model._res_expr[i] for i in rows])
         jac = ca.densify(ca.jacobian(res, ca.vertcat(*[L.W[j] for j in cols])))
         fn = ca.Function("selection_blocks", [L.W, L.P, L.D, L.U, L.t], [jac], ["w", "p", "d", "u", "t"], ["jac"])
-        hit = (fn, rows, cols)
+        hit = (fn, rows, cols, stages)
         model._integrators[key] = hit
     return hit
 
@@ -1011,7 +1011,7 @@ class Simulation:
         red = self.m.reduced
         if not self._dynamic_selection():
             return None          # every stage is square: nothing to re-select
-        fn, rows, cols = _stage_jacobian(self.m, self.dummies)
+        fn, rows, cols, stages = _stage_jacobian(self.m, self.dummies)
         n = len(pts)
         uc, um = self._u_cols(pts)
         # the blocks of every point in one call (a function of the constraint rows and candidate
@@ -1021,12 +1021,13 @@ class Simulation:
         B = B.reshape(len(rows), nc * n)                      # point k: columns k*nc .. (k+1)*nc
         ri = {i: k for k, i in enumerate(rows)}
         ci = {j: k for k, j in enumerate(cols)}
+        block = {(tuple(H), tuple(z)): np.ix_([ri[i] for i in H], [ci[j] for j in z]) for H, z in stages}
         for k in range(n):
             Bk = B[:, k * nc:(k + 1) * nc]
 
             def at(H, z, Bk=Bk):
-                return Bk[np.ix_([ri[i] for i in H], [ci[j] for j in z])]
-            if selection_quality(red, self.dummies, at) < threshold:
+                return Bk[block[tuple(H), tuple(z)]]
+            if selection_quality(red, self.dummies, at, stages) < threshold:
                 return k
         return None
 
@@ -1075,7 +1076,6 @@ class Simulation:
         return sure, suspect, S
 
     def _indicators(self, Wk, d, tk):
-        m = self.m
         n = len(tk)
         uc, um = self._u_cols(tk)
         G, GD = self.ev.get(self.ev.f_ind_both, n, (True, False, False, um, True))(

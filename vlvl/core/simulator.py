@@ -389,6 +389,7 @@ class Simulation:
         self.nv, self.nr, self.nc = len(L.dv), len(L.r), len(L.c)
         self.strict = model.relation_strict
         self.ev = _evaluators(model)
+        self._last_ind = None
         self.time_rel = TimeRelations.of(model)
         self.defaulted_inputs = list(self.inputs.defaulted)
         # dense Real tables are evaluated inside the DAE (no chunk boundary per breakpoint)
@@ -419,7 +420,14 @@ class Simulation:
 
     # single-point evaluations through CasADi function buffers (no DM conversion)
     def _ind(self, w, p, d, u, t):
-        return self.ev.get(self.m.f_ind).first(w, p, d, u, np.array([t], dtype=float))
+        # the event iteration asks again at the same point (unchanged w and d): the last answer
+        key = (t, w.tobytes(), d.tobytes(), u.tobytes())
+        last = self._last_ind
+        if last is not None and last[0] == key and p is self.p:
+            return last[1].copy()
+        g = self.ev.get(self.m.f_ind).first(w, p, d, u, np.array([t], dtype=float))
+        self._last_ind = (key, g.copy())
+        return g
 
     def _evt(self, w, p, d, u, t):
         return self.ev.get(self.m.f_event)(w, p, d, u, np.array([t], dtype=float))
@@ -1090,8 +1098,8 @@ class Simulation:
         or restart.
         """
         m = self.m
-        if self.nr == 0:
-            return None, d
+        if self.nr == 0 or m.relation_time_only.all():
+            return None, d            # no relations, or all on time alone (exact time events)
         tk = np.concatenate([[t], pts])
         Wk = np.concatenate([w[:, None], W], axis=1)
         G, GD = self._indicators(Wk, d, tk)

@@ -353,6 +353,10 @@ class Simulation:
         # restart where an algebraic unknown moves (a ramp kink in a reference, a mode change) the
         # first local error estimate of that unknown is ~h*dz/dt instead of O(h^2); for unknowns
         # near zero (weight 1/atol) it fails for every h down to hmin (IDA_ERR_FAIL at t = 0).
+        # (2) is tried without IDACalcIC first: a restart is consistent (the run's initialization, the
+        # event iteration's re-solve or an IDAS output point), and CalcIC's Newton costs Jacobian
+        # evaluations on every call (the penalty-contact touchdown: about 18 ms a call, 15 % of its
+        # time inside IDAS, same steps and events); with CalcIC is the last resort.
         # The order that worked is kept on the model, so later runs start with it.
         no_ic = tuple((k, False if k == "calc_ic" else v) for k, v in self.opts_key if k != "ic_horizon")
         # (0) IDACalcIC with the other horizons (IC_HORIZONS, in order, without the run's own): some
@@ -361,8 +365,8 @@ class Simulation:
         base = tuple(kv for kv in self.opts_key if kv[0] != "ic_horizon")
         self.opts_fallbacks = (*(base + ((("ic_horizon", h),) if h is not None else ())
                                  for h in IC_HORIZONS if h != (ic_horizon or None)),
-                               no_ic, self.opts_key + (("suppress_algebraic", True),),
-                               no_ic + (("suppress_algebraic", True),))
+                               no_ic, no_ic + (("suppress_algebraic", True),),
+                               self.opts_key + (("suppress_algebraic", True),))
         order_key = ("opts_order", self.opts_key)
         if order_key not in model._integrators:
             order = [self.opts_key, *self.opts_fallbacks]
@@ -373,6 +377,7 @@ class Simulation:
                 order.sort(key=lambda o: not dict(o).get("suppress_algebraic", False))
             model._integrators[order_key] = order
         self._opts_order = model._integrators[order_key]
+        self._opts_failures = model._integrators.setdefault(("opts_failures", self.opts_key), {})
         self.cur_chunk = min(_FIRST_CHUNK, self.chunk)   # run() sets it once the selection is known
         self._choice_cache = {}
         self.input_tol = max(1e-3 * self.rtol, 1e-13)
@@ -936,9 +941,17 @@ class Simulation:
 
     def _call_robust(self, t, w, d, pts):
         """``_call`` trying the IDAS option sets in order, the last successful one first (sticky,
-        kept on the model across runs; see ``opts_fallbacks``)."""
+        kept on the model across runs; see ``opts_fallbacks``).
+
+        After the first, the sets that have failed fewest calls of this model are tried first (in
+        their order among equals): a set that failed on an earlier restart is the least likely to
+        work on this one, and some do not fail quickly but crawl (the touchdown's restarts with the
+        algebraic unknowns in the error test take millions of steps)."""
         err = None
-        for k, opts in enumerate(self._opts_order):
+        fails = self._opts_failures
+        order = self._opts_order
+        trial = order[:1] + sorted(order[1:], key=lambda o: fails.get(o, 0))
+        for k, opts in enumerate(trial):
             try:
                 W = self._call(t, w, d, pts, opts)
             except RuntimeError as exc:
@@ -953,10 +966,11 @@ class Simulation:
                     self._ic_chunk_cap = max(16, len(pts) // 2)
                     self.stats["calc_ic_shortenings"] += 1
                     raise
+                fails[opts] = fails.get(opts, 0) + 1
                 continue
             if k:
                 self.stats["option_fallbacks"] += k
-                self._opts_order.insert(0, self._opts_order.pop(k))
+                order.insert(0, order.pop(order.index(opts)))
             if opts != self.opts_key:
                 self.stats["robust_calls"] += 1
             return W

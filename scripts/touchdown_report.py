@@ -1,7 +1,8 @@
 """Generate docs/touchdown.md from runs of ``callisto-touchdown``, ``callisto-tipover`` and
 ``callisto-standing``.
 
-Usage: ``python scripts/touchdown_report.py`` (about 5 minutes on 2 cores). Every number in the
+Usage: ``python scripts/touchdown_report.py`` (about 15 minutes on 2 cores with the C libraries
+cached; the first time, gcc adds a few minutes). Every number in the
 generated page comes from these runs.
 """
 from __future__ import annotations
@@ -18,19 +19,43 @@ sys.path.insert(0, ROOT)
 import vlvl as vl  # noqa: E402
 from vlvl.apps.cli import write_plots  # noqa: E402
 from vlvl.apps.scenarios import Registry  # noqa: E402
+from vlvl.core import codegen  # noqa: E402
 
 G0 = 9.80665
 DOCS = os.path.join(ROOT, "docs")
 
 
 def run(name):
+    """Compile and run the scenario on compiled C: a short warm-up run first builds (or loads) the
+    C libraries of the model and fills the model cache, so the timed compile is a cache load and
+    the timed run is compiled from its first step whatever the cache held before (the wall time of
+    a first run on a cold cache is another figure: the CasADi VM, the C built beside it)."""
     sc = Registry().scenario(name)
+    kw = dict(inputs=sc.inputs, params=sc.params, **sc.solver_options())
+    c0 = codegen.stats()
+    warm = vl.compile(sc.build(), codegen="wait")
+    warm.simulate(t_end=4 * sc.dt_out, dt_out=sc.dt_out, **kw)
+    c1 = codegen.stats()
     t0 = time.perf_counter()
-    model = vl.compile(sc.build())
+    model = vl.compile(sc.build(), codegen="wait")
     t_c = time.perf_counter() - t0
-    res = model.simulate(t_end=sc.t_end, dt_out=sc.dt_out, inputs=sc.inputs, params=sc.params,
-                         **sc.solver_options())
+    res = model.simulate(t_end=sc.t_end, dt_out=sc.dt_out, **kw)
+    c2 = codegen.stats()
+    res.metadata["report_codegen"] = {
+        "warmup_built": c1["compiles"] - c0["compiles"], "warmup_loaded": c1["cache_hits"] - c0["cache_hits"],
+        "run_built": c2["compiles"] - c1["compiles"], "run_loaded": c2["cache_hits"] - c1["cache_hits"],
+        "compiled": any(k[0] == "dae" and f.class_name() == "External" for k, f in model._integrators.items()
+                        if isinstance(k, tuple) and k)}
     return sc, model, res, t_c
+
+
+def _run_text(res):
+    """How the timed run's code was built (from the codegen counters around the runs)."""
+    c = res.metadata["report_codegen"]
+    how = "compiled C" if c["compiled"] else "the CasADi VM (no C compiler)"
+    prep = (f"{c['warmup_built']} C libraries built" if c["warmup_built"] else "C libraries loaded from the cache")
+    extra = f"; {c['run_built']} more built during it" if c["run_built"] else ""
+    return f"{how} ({prep} by a short warm-up run before it{extra})"
 
 
 def main(save_dir=None):
@@ -90,9 +115,12 @@ def main(save_dir=None):
                         if thn.max() > 1.0 else "."), ""]
         else:
             notes = []
-        lines += [f"| compile | {t_c:.1f} s |",
-                  f"| simulate | {st['wall_time']:.1f} s wall for {res.t[-1]:g} s (real-time factor {st['real_time_factor']:.3g}) |",
+        lines += [f"| compile (model cache warm) | {t_c:.1f} s |",
+                  f"| simulate | {st['wall_time']:.1f} s wall for {res.t[-1]:g} s (real-time factor {st['real_time_factor']:.3g}), "
+                  f"on {_run_text(res)} |",
                   f"| solver | {st['steps']} steps, {st['jacobian_evaluations']} Jacobians, {st['events']} events, "
+                  f"{st['integrator_calls']} IDAS calls ({st['time_in_idas']:.1f} s inside them), "
+                  f"{st['option_fallbacks']} retried on another option set, "
                   f"tolerances rtol {sc.rtol:g} / atol {sc.atol:g} |", ""]
         lines += notes
         stem = name.replace("-", "_")
@@ -101,8 +129,8 @@ def main(save_dir=None):
     lines += standing(save_dir)
     lines += ["Known limits: the real-time factor is far from the performance issue's goal (RTF >= 100); the",
               "model carries about 1700 algebraic unknowns (the multibody frames of four closed leg loops and of",
-              "every contact point), and restarts after contact events fall back to other IDAS options",
-              "(`res.stats`: `option_fallbacks`, `robust_calls`).", ""]
+              "every contact point); most of a run is inside IDAS, in restarts after and around the contact",
+              "events (docs/performance.md, \"The touchdown\").", ""]
     with open(os.path.join(DOCS, "touchdown.md"), "w") as fh:
         fh.write("\n".join(lines))
     print("wrote docs/touchdown.md")
@@ -135,7 +163,7 @@ def standing(save_dir=None):
             f"| at t = {res.t[-1]:g} s: sideways load on a foot, held by friction | {fr:.0f} N "
             f"({fr / (W / 4):.3f} of its normal force; mu_foot = 0.5) |",
             f"| compile / simulate | {t_c:.1f} s / {st['wall_time']:.1f} s wall, {st['steps']} steps, "
-            f"{st['events']} events |", ""]
+            f"{st['events']} events, on {_run_text(res)} |", ""]
 
 
 if __name__ == "__main__":

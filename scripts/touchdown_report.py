@@ -53,7 +53,8 @@ def _run_text(res):
     """How the timed run's code was built (from the codegen counters around the runs)."""
     c = res.metadata["report_codegen"]
     how = "compiled C" if c["compiled"] else "the CasADi VM (no C compiler)"
-    prep = (f"{c['warmup_built']} C libraries built" if c["warmup_built"] else "C libraries loaded from the cache")
+    n = c["warmup_built"]
+    prep = (f"{n} C librar{'y' if n == 1 else 'ies'} built" if n else "C libraries loaded from the cache")
     extra = f"; {c['run_built']} more built during it" if c["run_built"] else ""
     return f"{how} ({prep} by a short warm-up run before it{extra})"
 

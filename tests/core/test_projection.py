@@ -63,15 +63,20 @@ def test_ring_equations_hold_to_round_off_at_every_output(n, monkeypatch):
     assert ring_residual(raw, n) > 1e-10
 
 
+def _projection_args(model):
+    """State selection, evaluator cache and the parameter, discrete and input vectors of a model."""
+    from vlvl.core.evaluation import EvaluatorCache
+    L = model.layout
+    return (model.default_dummies, EvaluatorCache(), model.parameter_vector(None), np.zeros(L.nd),
+            np.zeros(L.U.numel()))
+
+
 def test_projection_keeps_points_it_cannot_improve():
     """Non-finite interpolated values (or a Jacobian CSparse refuses) leave the points as they
     are: the projection never turns a value into NaN, nor raises."""
     model = vl.compile(CubicRing(48))
-    dummies = model.default_dummies
-    from vlvl.core.evaluation import EvaluatorCache
-    ev = EvaluatorCache()
-    n, L = 5, model.layout
-    p, d, u = model.parameter_vector(None), np.zeros(L.nd), np.zeros(L.U.numel())
+    dummies, ev, p, d, u = _projection_args(model)
+    n = 5
     tt = np.linspace(0.0, 1.0, n)
     X = np.ones((1, n))
     Z = np.full((48, n), np.nan)
@@ -107,11 +112,8 @@ def test_dense_projection_keeps_a_singular_point_and_improves_the_others():
     exactly singular (here y = 0, where every entry vanishes) is kept as it is and the other
     points of the chunk are still improved (one singular matrix used to fail the whole batch)."""
     model = vl.compile(ProductRing(8))
-    dummies = model.default_dummies
-    from vlvl.core.evaluation import EvaluatorCache
-    ev = EvaluatorCache()
-    n, L = 6, model.layout
-    p, d, u = model.parameter_vector(None), np.zeros(L.nd), np.zeros(L.U.numel())
+    dummies, ev, p, d, u = _projection_args(model)
+    n = 6
     tt = np.linspace(0.0, 1.0, n)
     X = np.ones((1, n))
     Z = np.full((8, n), 0.95)

@@ -322,7 +322,17 @@ WHERE = [
     "a cubic-Hermite root estimate that ends a localization one or two calls earlier; both move the event "
     "states by about 1e-8 s (within the integration error), and the run after the events then took 4 to 6 "
     "times the steps. The first run of a long scenario on a cold cache builds the C beside it from 30 s "
-    "of wall time on and switches to it (the flagship's first run: about half the VM-only time).",
+    "of wall time on and switches to it (the flagship's first run: about half the VM-only time). Its "
+    "restarts run without IDACalcIC: among the option sets that keep the algebraic unknowns out of the "
+    "error test, the one without CalcIC is now tried first (a restart is already consistent: the "
+    "initialization, the event iteration's re-solve or an IDAS output point). On the touchdown to 3.2 s "
+    "that gave the same steps and events (42,116 against 42,156 steps, 91 events) with about 16 % less "
+    "time inside IDAS: CalcIC's Newton had cost about 18 ms a call (Jacobian evaluations); on the whole "
+    "8 s flagship the set with CalcIC had failed at t = 2.7 s, and the one without it ran the remaining "
+    "2,479 calls without a failure. After the first set, the sets that failed fewest calls of the model "
+    "are tried first: a set that failed at the start is the least likely to rescue a later restart, and "
+    "the one with the algebraic unknowns in the error test does not always fail there but can crawl "
+    "(one restart of the tipover: minutes).",
     "* **Callables as inputs** are interpolated per chunk (degree-5 Chebyshev, error below 1e-3 rtol); fast "
     "signals shorten the chunks, so a callable input costs as much as a dense table.",
     "* **Removed overhead** (cProfile of the baseline: `_result` 19 %, `dm_to_numpy` 15 %, `_detect` 14 %, "

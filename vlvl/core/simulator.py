@@ -356,7 +356,7 @@ class Simulation:
         # (2) is tried without IDACalcIC first: a restart is consistent (the run's initialization, the
         # event iteration's re-solve or an IDAS output point), and CalcIC's Newton costs Jacobian
         # evaluations on every call (the penalty-contact touchdown: about 18 ms a call, 15 % of its
-        # time inside IDAS, same steps and events); with CalcIC is the last resort.
+        # time inside IDAS, same steps and events); the set with CalcIC is the last resort.
         # The order that worked is kept on the model, so later runs start with it.
         no_ic = tuple((k, False if k == "calc_ic" else v) for k, v in self.opts_key if k != "ic_horizon")
         # (0) IDACalcIC with the other horizons (IC_HORIZONS, in order, without the run's own): some
@@ -394,7 +394,6 @@ class Simulation:
         self.nv, self.nr, self.nc = len(L.dv), len(L.r), len(L.c)
         self.strict = model.relation_strict
         self.ev = _evaluators(model)
-        self._last_ind = None
         self.time_rel = TimeRelations.of(model)
         self.defaulted_inputs = list(self.inputs.defaulted)
         # dense Real tables are evaluated inside the DAE (no chunk boundary per breakpoint)
@@ -425,14 +424,7 @@ class Simulation:
 
     # single-point evaluations through CasADi function buffers (no DM conversion)
     def _ind(self, w, p, d, u, t):
-        # the event iteration asks again at the same point (unchanged w and d): the last answer
-        key = (t, w.tobytes(), d.tobytes(), u.tobytes())
-        last = self._last_ind
-        if last is not None and last[0] == key and p is self.p:
-            return last[1].copy()
-        g = self.ev.get(self.m.f_ind).first(w, p, d, u, np.array([t], dtype=float))
-        self._last_ind = (key, g.copy())
-        return g
+        return self.ev.get(self.m.f_ind).first(w, p, d, u, np.array([t], dtype=float))
 
     def _evt(self, w, p, d, u, t):
         return self.ev.get(self.m.f_event)(w, p, d, u, np.array([t], dtype=float))
@@ -945,8 +937,8 @@ class Simulation:
 
         After the first, the sets that have failed fewest calls of this model are tried first (in
         their order among equals): a set that failed on an earlier restart is the least likely to
-        work on this one, and some do not fail quickly but crawl (the touchdown's restarts with the
-        algebraic unknowns in the error test take millions of steps)."""
+        work on this one, and some do not fail quickly but crawl (one restart of the tipover on the
+        set with the algebraic unknowns in the error test ran for more than 10 minutes)."""
         err = None
         fails = self._opts_failures
         order = self._opts_order

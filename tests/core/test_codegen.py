@@ -184,6 +184,54 @@ def test_concurrent_processes_share_one_library(cache):
     assert not [p for p in cache.iterdir() if p.name.startswith(".build-")]
 
 
+def _counting_compiler(tmp_path):
+    """A VLVL_CC that logs each invocation and takes a second longer than gcc (so that concurrent
+    builders overlap), and the log it writes."""
+    import shutil
+    log = tmp_path / "cc.log"
+    cc = tmp_path / "cc_counting"
+    cc.write_text(f"#!/bin/sh\necho x >> {log}\nsleep 1\nexec {shutil.which('gcc') or shutil.which('cc')} \"$@\"\n")
+    cc.chmod(0o755)
+    return str(cc), log
+
+
+@needs_cc
+@pytest.mark.parametrize("how", ["compiled", "background"])
+def test_concurrent_builders_of_one_library_compile_it_once(cache, tmp_path, how):
+    """Three processes build the same library at the same time (synchronously, or each with its
+    detached background builder): the first compiles it, the others wait for its lock and load
+    it, so the compiler runs as often as for one process alone."""
+    import subprocess
+    import sys
+    if sys.platform == "win32":
+        pytest.skip("no flock on Windows: concurrent builders each compile")
+    cc, log = _counting_compiler(tmp_path)
+    root = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+    build = ("codegen.compiled(oscillator_dae())" if how == "compiled" else
+             "codegen.compile_in_background(oscillator_dae(), evaluation_only=True).wait()")
+    script = ("import sys; sys.path.insert(0, %r)\n"
+              "from tests.core.test_codegen import oscillator_dae\n"
+              "from vlvl.core import codegen\n"
+              "e = %s\n"
+              "assert e.class_name() == 'External'\n" % (root, build))
+
+    def run(n, directory):
+        env = dict(os.environ, VLVL_CACHE_DIR=str(directory), VLVL_CC=cc)
+        procs = [subprocess.Popen([sys.executable, "-c", script], env=env, stderr=subprocess.PIPE, text=True)
+                 for _ in range(n)]
+        for p in procs:
+            _, err = p.communicate(timeout=300)
+            assert p.returncode == 0, err
+        runs = len(log.read_text().split()) if log.exists() else 0
+        log.unlink(missing_ok=True)
+        return runs
+
+    alone = run(1, tmp_path / "alone")
+    assert alone >= 1
+    assert run(3, cache) == alone
+    assert not [p for p in cache.iterdir() if p.name.startswith(".build-")]
+
+
 @needs_cc
 def test_evaluation_only_library_has_the_function_alone(cache):
     x = ca.SX.sym("x", 3)

@@ -57,10 +57,20 @@ integrator does not accept the library, it is rebuilt with them.
 :func:`compile_in_background` starts the compiler as a separate process and
 returns at once, so that a first simulation runs on the CasADi virtual machine
 while the library is built; a library already in the cache is loaded at once.
+
+Concurrent builders
+-------------------
+Processes that build the same library at the same time (the workers of a campaign or of a
+parallel test run compiling one model) take an exclusive lock on ``<library>.lock`` in the
+cache directory (``flock``, released by the system if the holder dies): the first compiles,
+the others wait for it and load its library instead of compiling it again. Where ``fcntl``
+is missing (Windows) there is no lock and each builder compiles (the atomic rename keeps the
+cache consistent either way).
 """
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import os
 import shlex
@@ -263,9 +273,38 @@ def _fallback(fn: ca.Function, reason: str) -> ca.Function:
     return fn
 
 
+@contextlib.contextmanager
+def _build_lock(target: Path):
+    """Exclusive lock of the build of ``target`` across processes (see Concurrent builders)."""
+    try:
+        import fcntl
+    except ImportError:           # no flock (Windows): builders do not wait for each other
+        yield
+        return
+    with open(_lock_path(target), "a") as fh:
+        fcntl.flock(fh, fcntl.LOCK_EX)
+        try:
+            yield
+        finally:
+            fcntl.flock(fh, fcntl.LOCK_UN)
+
+
+def _lock_path(target: Path) -> str:
+    return str(target) + ".lock"
+
+
 def _build(source: str, cmd: list[str], target: Path) -> None:
-    """Compile ``source`` to ``target`` via a private temporary file and an atomic rename."""
+    """Compile ``source`` to ``target`` via a private temporary file and an atomic rename; a
+    builder of the same target in another process is waited for (its library is used)."""
     target.parent.mkdir(parents=True, exist_ok=True)
+    with _build_lock(target):
+        if target.exists():       # built by another process while this one waited
+            _STATS["cache_hits"] += 1
+            return
+        _build_locked(source, cmd, target)
+
+
+def _build_locked(source: str, cmd: list[str], target: Path) -> None:
     tmpdir = tempfile.mkdtemp(prefix=".build-", dir=target.parent)
     try:
         src = os.path.join(tmpdir, _CG_NAME + ".c")
@@ -415,6 +454,15 @@ import os, shutil, subprocess, sys
 if hasattr(os, "nice"):
     os.nice(10)          # a background job: the user's simulation goes first on a shared core
 cmd, src, lib, target, tmpdir, timeout = sys.argv[1:-5], *sys.argv[-5:]
+try:                     # one builder per library at a time (codegen: Concurrent builders)
+    import fcntl
+    lock = open(target + ".lock", "a")
+    fcntl.flock(lock, fcntl.LOCK_EX)
+except (ImportError, OSError):
+    lock = None
+if os.path.exists(target):          # another process built it meanwhile
+    shutil.rmtree(tmpdir, ignore_errors=True)
+    sys.exit(0)
 with open(os.path.join(tmpdir, "compiler.log"), "wb") as log:
     try:
         rc = subprocess.run([*cmd, src, "-o", lib, "-lm"], stdout=log, stderr=log, cwd=tmpdir,

@@ -66,6 +66,14 @@ BUILD_DURING_RUN_AFTER = 30.0
 BUILD_POLL_INTERVAL = 0.5
 
 
+_getrf, _getrs = scipy.linalg.lapack.get_lapack_funcs(("getrf", "getrs"), dtype=np.float64)
+
+
+def _lu_solve(lu, piv, b):
+    """Solve with a ``getrf`` factorization (``b`` a vector)."""
+    return _getrs(lu, piv, b)[0]
+
+
 def _norm(x) -> float:
     """Euclidean norm that returns inf (no overflow warning) for a residual too large to square."""
     with np.errstate(over="ignore", invalid="ignore"):
@@ -380,6 +388,7 @@ class Simulation:
         self._opts_failures = model._integrators.setdefault(("opts_failures", self.opts_key), {})
         self.cur_chunk = min(_FIRST_CHUNK, self.chunk)   # run() sets it once the selection is known
         self._choice_cache = {}
+        self._newton_cache = {}
         self.input_tol = max(1e-3 * self.rtol, 1e-13)
         # outputs
         self.rows_t, self.rows_w, self.rows_d, self.rows_u = [], [], [], []
@@ -1256,22 +1265,31 @@ class Simulation:
         self._last_consistent = ((t, w.tobytes(), d[used].tobytes(), u.tobytes(), self.dummies), w.copy())
         return w
 
+    def _newton_setup(self):
+        """What the consistent re-solve needs for the current state selection, built once per
+        selection: (states, algebraic indices, their nominal scales, Jacobian evaluator, dense)."""
+        hit = self._newton_cache.get(self.dummies)
+        if hit is None:
+            m = self.m
+            states, algs = m._partition(self.dummies)
+            alg_idx = np.asarray(algs, dtype=np.int64)
+            scale_z = np.array([abs(m.reduced.unknowns[j].nominal or 1.0) for j in algs])
+            ev_jz = self.ev.get(_alg_jacobian(m, self.dummies, alg_idx)) if algs else None
+            hit = (states, algs, alg_idx, scale_z, ev_jz, len(alg_idx) <= _DENSE_NEWTON)
+            self._newton_cache[self.dummies] = hit
+        return hit
+
     def _consistent_solve(self, t, w, d, u):
         import scipy.sparse as sp
         import scipy.sparse.linalg as spla
         m = self.m
-        states, algs = m._partition(self.dummies)
+        states, algs, alg_idx, scale_z, ev_jz, dense = self._newton_setup()
         if not algs:
             return w
         w = w.copy()
-        scale_z = np.array([abs(m.reduced.unknowns[j].nominal or 1.0) for j in algs])
         F = self._res(w, self.p, d, u, t)
         if not np.any(F):
             return w          # already consistent to the last bit
-        alg_idx = np.asarray(algs)
-        jac_z = _alg_jacobian(m, self.dummies, alg_idx)
-        ev_jz = self.ev.get(jac_z)
-        dense = len(alg_idx) <= _DENSE_NEWTON
         tt = np.array([t], dtype=float)
         for it in range(50):
             if not np.all(np.isfinite(F)):
@@ -1284,13 +1302,12 @@ class Simulation:
                 err = np.max(np.abs(F) / rs)
                 if err < 1e-14:
                     return w
-                try:
-                    lu = scipy.linalg.lu_factor(A / rs[:, None], check_finite=False)
-                except (np.linalg.LinAlgError, ValueError):
+                # LAPACK getrf/getrs directly: the SciPy wrappers' checks cost more than the
+                # factorization of these small systems (one per Newton step of every event)
+                lu, piv, info = _getrf(A / rs[:, None], overwrite_a=True)
+                if info < 0 or not np.all(np.isfinite(lu)) or np.min(np.abs(np.diag(lu))) == 0.0:
                     break
-                if not np.all(np.isfinite(lu[0])) or np.min(np.abs(np.diag(lu[0]))) == 0.0:
-                    break
-                solve = partial(scipy.linalg.lu_solve, lu, check_finite=False)
+                solve = partial(_lu_solve, lu, piv)
                 step = solve(-F / rs) * cs
             else:
                 J = ev_jz.sparse_first(w, self.p, d, u, tt)   # columns: algebraics

@@ -105,15 +105,18 @@ class TimeRelations:
             s = dg0[j]
             guess = t_from - g0[j] / s if s != 0 and np.isfinite(s) else t_to
             guess = min(max(guess, t_from), t_to)
+            # the closed form is exact to rounding: the bracket starts one unit in the last place
+            # wide and grows by 16x until the predicate differs at its ends (usually at once)
+            ulp = abs(float(np.spacing(guess)))
             if guess > t_from and pred(guess):
-                hi, step = guess, max(abs(guess), 1.0) * 2.0 ** -52
+                hi, step = guess, ulp
                 lo = guess - step
                 while lo > t_from and pred(lo):
                     hi, step = lo, step * 16.0
                     lo = hi - step
                 lo = max(lo, t_from)
             else:
-                lo, step = guess, max(abs(guess), 1.0) * 2.0 ** -52
+                lo, step = guess, ulp
                 hi = guess + step
                 while hi < t_to and not pred(hi):
                     lo, step = hi, step * 16.0

@@ -6,6 +6,9 @@
 * ``VLVL_CODEGEN=0`` unless set: ``vl.compile`` builds C in the background by default where a
   compiler exists; the suite compiles hundreds of models on two cores, so it keeps the CasADi
   virtual machine unless a test asks for codegen (tests/core/test_codegen.py tests the default).
+* The longest test modules are collected first (``LONG_MODULES``; with ``--dist loadscope
+  --no-loadscope-reorder`` the workers take modules in collection order), so that they start at
+  once instead of last, when the other worker has nothing left to run.
 * Under ``CI=true`` (set by ``.ci/run``) or ``VLVL_STRICT_REFERENCES=1`` a skipped MSL reference test
   (``tests/msl/``) is reported as a failure: the validation must never silently disappear.
 """
@@ -23,6 +26,21 @@ os.environ.setdefault("VLVL_CODEGEN", "0")
 
 DATA = Path(ROOT) / "tests" / "data" / "refdata"
 MSL_TESTS = Path(ROOT) / "tests" / "msl"
+
+
+#: Modules measured to take minutes (``--durations``), longest first. The flagship touchdown
+#: builds the C library that the other touchdown modules (collected at their usual place, later)
+#: load from the cache.
+LONG_MODULES = ("tests/vehicles/test_touchdown.py", "tests/tvc/test_combinations.py",
+                "tests/apps/test_fmu_vehicle.py", "tests/tvc/test_mpt.py",
+                "tests/electrical/test_machine_losses.py")
+
+
+def pytest_collection_modifyitems(session, config, items):
+    def rank(item):
+        path = item.nodeid.split("::", 1)[0]
+        return LONG_MODULES.index(path) if path in LONG_MODULES else len(LONG_MODULES)
+    items.sort(key=rank)          # stable: the order inside a module and among the others is kept
 
 
 def strict_references() -> bool:

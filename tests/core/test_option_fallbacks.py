@@ -77,9 +77,10 @@ def test_a_failed_call_tries_the_fallbacks_in_order_and_the_set_that_worked_goes
     inj2.install(monkeypatch)
     model.simulate(t_end=0.2, dt_out=0.01)
     assert [_kind(o) for o in inj2.sets_tried(0)] == ["sup"]
-    counts = [v for key, v in model._integrators.items() if key[0] == "opts_failures"]
-    assert len(counts) == 1 and sorted(_kind(dict(o)) for o in counts[0]) == sorted(ORDER[:-1])
-    assert set(counts[0].values()) == {1}
+    sets = [v for key, v in model._integrators.items() if key[0] == "option_sets"]
+    assert len(sets) == 1 and [_kind(dict(o)) for o in sets[0].order] == ["sup"] + ORDER[:-1]
+    counts = sets[0].failures
+    assert sorted(_kind(dict(o)) for o in counts) == sorted(ORDER[:-1]) and set(counts.values()) == {1}
 
 
 def test_after_the_first_set_the_sets_that_failed_fewest_calls_are_tried_first(monkeypatch):

@@ -323,6 +323,26 @@ def validity_summary(found) -> list:
     return out
 
 
+class OptionSets:
+    """The IDAS option sets of one model and tolerance, in the order they are tried, and how many
+    calls each has failed (kept on the model across runs; see ``Simulation._call_robust``)."""
+
+    def __init__(self, order):
+        self.order = list(order)
+        self.failures = {}
+
+    def trial(self) -> list:
+        """The first set, then the others by fewest failures (their order among equals)."""
+        return self.order[:1] + sorted(self.order[1:], key=lambda o: self.failures.get(o, 0))
+
+    def failed(self, opts):
+        self.failures[opts] = self.failures.get(opts, 0) + 1
+
+    def worked(self, opts):
+        """A fallback succeeded: it is tried first from now on."""
+        self.order.insert(0, self.order.pop(self.order.index(opts)))
+
+
 class Simulation:
     """One run of a compiled model. Holds all numeric state; the model stays immutable."""
 
@@ -375,17 +395,16 @@ class Simulation:
                                  for h in IC_HORIZONS if h != (ic_horizon or None)),
                                no_ic, no_ic + (("suppress_algebraic", True),),
                                self.opts_key + (("suppress_algebraic", True),))
-        order_key = ("opts_order", self.opts_key)
-        if order_key not in model._integrators:
+        sets_key = ("option_sets", self.opts_key)
+        if sets_key not in model._integrators:
             order = [self.opts_key, *self.opts_fallbacks]
             if getattr(model, "_tearing", False):
                 # a torn model's algebraic unknowns are its tear variables (accelerations, cut forces
                 # of the loops): functions of the states on the solution, kept out of the error test
                 # from the start, as for an index-1 mechanism written by hand
                 order.sort(key=lambda o: not dict(o).get("suppress_algebraic", False))
-            model._integrators[order_key] = order
-        self._opts_order = model._integrators[order_key]
-        self._opts_failures = model._integrators.setdefault(("opts_failures", self.opts_key), {})
+            model._integrators[sets_key] = OptionSets(order)
+        self._option_sets = model._integrators[sets_key]
         self.cur_chunk = min(_FIRST_CHUNK, self.chunk)   # run() sets it once the selection is known
         self._choice_cache = {}
         self._newton_cache = {}
@@ -949,10 +968,8 @@ class Simulation:
         work on this one, and some do not fail quickly but crawl (one restart of the tipover on the
         set with the algebraic unknowns in the error test ran for more than 10 minutes)."""
         err = None
-        fails = self._opts_failures
-        order = self._opts_order
-        trial = order[:1] + sorted(order[1:], key=lambda o: fails.get(o, 0))
-        for k, opts in enumerate(trial):
+        sets = self._option_sets
+        for k, opts in enumerate(sets.trial()):
             try:
                 W = self._call(t, w, d, pts, opts)
             except RuntimeError as exc:
@@ -967,11 +984,11 @@ class Simulation:
                     self._ic_chunk_cap = max(16, len(pts) // 2)
                     self.stats["calc_ic_shortenings"] += 1
                     raise
-                fails[opts] = fails.get(opts, 0) + 1
+                sets.failed(opts)
                 continue
             if k:
                 self.stats["option_fallbacks"] += k
-                order.insert(0, order.pop(order.index(opts)))
+                sets.worked(opts)
             if opts != self.opts_key:
                 self.stats["robust_calls"] += 1
             return W

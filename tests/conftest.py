@@ -28,12 +28,12 @@ DATA = Path(ROOT) / "tests" / "data" / "refdata"
 MSL_TESTS = Path(ROOT) / "tests" / "msl"
 
 
-#: Modules measured to take minutes (``--durations``), longest first. The flagship touchdown
-#: builds the C library that the other touchdown modules (collected at their usual place, later)
-#: load from the cache.
+#: Modules measured to take a minute or more (``--durations``, 2 workers), longest first.
 LONG_MODULES = ("tests/vehicles/test_touchdown.py", "tests/tvc/test_combinations.py",
-                "tests/apps/test_fmu_vehicle.py", "tests/tvc/test_mpt.py",
-                "tests/electrical/test_machine_losses.py")
+                "tests/vehicles/test_tipover.py", "tests/tvc/test_mpt.py",
+                "tests/apps/test_fmu_vehicle.py", "tests/electrical/test_machine_losses.py",
+                "tests/vehicles/test_touchdown_rest.py", "tests/msl/test_references.py",
+                "tests/apps/test_fmu.py")
 
 
 def pytest_collection_modifyitems(session, config, items):

@@ -5,16 +5,17 @@ from vlvl.apps.scenarios import Registry
 G0 = 9.80665
 
 
-def run_scenario(name, t_end=None):
+def run_scenario(name, t_end=None, codegen=None):
     """Compile a registered scenario and simulate it with its own span and solver options.
 
-    The C code is built before the run (``codegen="wait"``): these runs take minutes, about three
-    times longer on the CasADi virtual machine than compiled, and the suite keeps the VM by default
-    (tests/conftest.py). The scenarios share one model structure, so the library the first builds
-    (about 2.5 min of gcc) is loaded by the others from the suite's cache.
+    ``codegen="wait"`` builds the C code before the run: the flagship touchdown takes about 7 min
+    compiled from its first step (2.5 min of gcc included) against more than 10 on the CasADi
+    virtual machine, which the suite keeps by default (tests/conftest.py). The tip-over and the
+    standing scenarios have model structures of their own (another library, another 2.5 min of
+    gcc) and run on the VM in less than that.
     """
     sc = Registry().scenario(name)
-    model = vl.compile(sc.build(), codegen="wait")
+    model = vl.compile(sc.build(), codegen=codegen)
     res = model.simulate(t_end=sc.t_end if t_end is None else t_end, dt_out=sc.dt_out, inputs=sc.inputs,
                          params=sc.params, **sc.solver_options())
     return model, res

@@ -17,7 +17,7 @@ from ._energy import mechanical_energy, parameter_resolver
 
 @pytest.fixture(scope="module")
 def nominal():
-    return run_scenario("callisto-touchdown")
+    return run_scenario("callisto-touchdown", codegen="wait")
 
 
 def test_nominal_touchdown_lands_on_the_legs_and_comes_to_rest_upright(nominal):

@@ -106,9 +106,10 @@ class TimeRelations:
             guess = t_from - g0[j] / s if s != 0 and np.isfinite(s) else t_to
             guess = min(max(guess, t_from), t_to)
             # the closed form is exact to rounding: the bracket starts one unit in the last place
-            # wide (not below 2^-52 of the interval: a guess at 0) and grows by 16x until the
-            # predicate differs at its ends (usually at once)
-            ulp = max(abs(float(np.spacing(guess))), (t_to - t_from) * 2.0 ** -52)
+            # of the guess wide and grows by 16x until the predicate differs at its ends (usually
+            # at once; a guess at 0, instants at 0 exactly, starts from the smallest subnormal:
+            # at most about 270 growths to any instant in double range)
+            ulp = abs(float(np.spacing(guess)))
             if guess > t_from and pred(guess):
                 hi, step = guess, ulp
                 lo = guess - step

@@ -1229,18 +1229,10 @@ class Simulation:
         r = self._rel_from_g(self._ind(w, self.p, d, u, t), r, crossed)
         fired_any = []
         frozen = set(crossed)        # the crossing relations keep the side they crossed to
-        # while no reinit has moved the states and the discrete values the residual reads are those
-        # of the left limit, the equations are those IDAS solved: the left limit is their solution
-        # (a PWM switching instant: the comparator relation changes, only the switch state that
-        # the when-equation sets changes the circuit)
-        used = _residual_d_mask(m)
-        left = (w, d_in[used])
         for it in range(100):
             self.stats["event_iterations"] += 1
             dd = self._d(dv, r, c)
-            if left is None or w is not left[0] or not np.array_equal(dd[used], left[1]):
-                w = self._consistent(t, w, dd, u)
-                left = None
+            w = self._consistent(t, w, dd, u)
             # relations at the new continuous solution, before the discrete equations use them
             r_now = self._rel_from_g(self._ind(w, self.p, dd, u, t), r,
                                      {i: r[i] for i in frozen})
@@ -1264,8 +1256,7 @@ class Simulation:
         else:
             self._fail("event iteration does not converge (discrete variables keep changing)", t, w, d, u)
         d = self._d(dv, r, c)
-        if left is None or w is not left[0] or not np.array_equal(d[used], left[1]):
-            w = self._consistent(t, w, d, u)
+        w = self._consistent(t, w, d, u)
         text = desc + (f"; when fired in {', '.join(sorted(set(fired_any)))}" if fired_any else "")
         meaningful = bool(fired_any) or not np.array_equal(dv, d_in[:self.nv]) or \
             any(m.relation_in_equations[i] for i in crossed) or not crossed

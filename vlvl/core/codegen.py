@@ -462,7 +462,7 @@ except (ImportError, OSError):
     lock = None
 if os.path.exists(target):          # another process built it meanwhile
     shutil.rmtree(tmpdir, ignore_errors=True)
-    sys.exit(0)
+    sys.exit(3)
 with open(os.path.join(tmpdir, "compiler.log"), "wb") as log:
     try:
         rc = subprocess.run([*cmd, src, "-o", lib, "-lm"], stdout=log, stderr=log, cwd=tmpdir,
@@ -475,6 +475,10 @@ if rc == 0 and os.path.exists(lib):
     shutil.rmtree(tmpdir, ignore_errors=True)
 sys.exit(rc)
 """
+
+
+#: Exit status of the builder when another process built the library while it waited.
+_BUILT_ELSEWHERE = 3
 
 
 class BackgroundBuild:
@@ -506,7 +510,9 @@ class BackgroundBuild:
 
     def _finish(self):
         _STATS["compile_seconds"] += time.perf_counter() - self.t0
-        ok = self.proc.returncode == 0 and self.target.exists()
+        # status 3: another process held the lock and built the library (nothing compiled here)
+        built_elsewhere = self.proc.returncode == _BUILT_ELSEWHERE
+        ok = self.proc.returncode in (0, _BUILT_ELSEWHERE) and self.target.exists()
         if not ok:
             try:
                 with open(os.path.join(self.tmpdir, "compiler.log"), errors="replace") as fh:
@@ -519,7 +525,7 @@ class BackgroundBuild:
             self.result = _fallback(self.fn, f"compilation failed (status {self.proc.returncode}: "
                                     + " | ".join(msg) + ")")
         else:
-            _STATS["compiles"] += 1
+            _STATS["cache_hits" if built_elsewhere else "compiles"] += 1
             # the library is in the cache now: load and check it as for a synchronous build
             self.result = compiled(self.fn, cache_dir=self.target.parent, derivatives=self.derivatives,
                                    evaluation_only=self.evaluation_only, _generated=(self.source, self.target))

@@ -1,8 +1,8 @@
 """Generate docs/touchdown.md from runs of ``callisto-touchdown``, ``callisto-tipover`` and
 ``callisto-standing``.
 
-Usage: ``python scripts/touchdown_report.py`` (about 15 minutes on 2 cores with the C libraries
-cached; the first time, gcc adds a few minutes). Every number in the
+Usage: ``python scripts/touchdown_report.py`` (about 8 minutes on 2 cores with the C libraries
+cached; the first time, gcc adds a few minutes per scenario). Every number in the
 generated page comes from these runs.
 """
 from __future__ import annotations

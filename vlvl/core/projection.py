@@ -12,8 +12,10 @@ Two ways, by the size of the implicit system:
   (the Jacobian of every point; quadratic convergence from an error of the tolerance's size);
 * above, a simplified Newton iteration (``NEWTON_ITERATIONS`` steps) with the Jacobian of the
   chunk's middle point for every point, built as one CasADi function per chunk length: the
-  residual of all points (the compiled DAE function where code generation built it), a sparse LU
-  (CSparse) and the solves for every point run in one call, without Python in between.
+  residual of all points (the compiled DAE function where code generation built it), a sparse factorization
+  (``LINSOL``) and the solves for every point run in one call, without Python in between. The last
+  iterate's residual is not evaluated: a point is kept where the residual before the last step
+  has fallen and the last step is no longer than the one before (the iteration contracts).
 
 A point whose residual the projection does not reduce (or makes non-finite) keeps its
 interpolated value.
@@ -110,11 +112,15 @@ def _newton_function(model, dummies, n, dae, um):
     Js = [ca.MX(sp_j, jnz[:, s]) for s in range(len(segs))]
     R0 = resid(Z)
     Zk, Rk = Z, R0
-    for _ in range(NEWTON_ITERATIONS):
-        Zk = Zk - ca.horzcat(*[linsol.solve(J, Rk[:, a:b]) for J, (a, b, _) in zip(Js, segs)])
-        Rk = resid(Zk)
-    fn = ca.Function(f"z_projection{n}", [X, Z, P, D, U, T, PD, jnz], [Zk, R0, Rk],
-                     ["x", "z", "p", "d", "u", "t", "pd", "jac"], ["z_new", "r0", "r_new"])
+    steps = []
+    for it in range(NEWTON_ITERATIONS):
+        steps.append(ca.horzcat(*[linsol.solve(J, Rk[:, a:b]) for J, (a, b, _) in zip(Js, segs)]))
+        Zk = Zk - steps[-1]
+        if it < NEWTON_ITERATIONS - 1:
+            Rk = resid(Zk)        # the last iterate's residual is not evaluated (see project)
+    prev = steps[-2] if len(steps) > 1 else ca.MX.inf(nz, n)
+    fn = ca.Function(f"z_projection{n}", [X, Z, P, D, U, T, PD, jnz], [Zk, R0, Rk, prev, steps[-1]],
+                     ["x", "z", "p", "d", "u", "t", "pd", "jac"], ["z_new", "r0", "r_last", "step_prev", "step_last"])
     model._integrators[key] = fn
     return fn
 
@@ -187,9 +193,19 @@ def project(model, dummies, ev, X, Z, p, d, uc, um, tt, dae=None, pd=None):
                 jac = jac[:, near]
             fn = _newton_function(model, dummies, n, dae, um)
             try:
-                Zn, R, R1 = ev.get(fn)(X, Z, p, d, uc, tt.reshape(1, -1), pd if dae is not None else np.zeros(0), jac)
+                Zn, R, R1, S1, S2 = ev.get(fn)(X, Z, p, d, uc, tt.reshape(1, -1),
+                                               pd if dae is not None else np.zeros(0), jac)
             except RuntimeError:           # a singular Jacobian (CSparse refuses to factorize)
                 return Z
-            Zn, R, R1 = (a.reshape(nz, n) for a in (Zn, R, R1))
+            Zn, R, R1, S1, S2 = (a.reshape(nz, n) for a in (Zn, R, R1, S1, S2))
+            # kept where the residual before the last step has fallen and the steps contract (an
+            # iteration that converges): the last iterate's residual is not evaluated, one
+            # residual evaluation of every point less (a quarter of the projection); a last step
+            # at round-off (1e-12 of the unknowns) passes whatever the one before
+            with np.errstate(invalid="ignore"):
+                floor = 1e-12 * (1.0 + np.abs(Zn).max(axis=0))
+                contracts = np.abs(S2).max(axis=0) <= np.maximum(np.abs(S1).max(axis=0), floor)
+            ok = np.isfinite(Zn).all(axis=0) & contracts & (np.abs(R1).max(axis=0) <= np.abs(R).max(axis=0))
+            return np.where(ok[None, :], Zn, Z)
         ok = np.isfinite(Zn).all(axis=0) & (np.abs(R1).max(axis=0) <= np.abs(R).max(axis=0))
     return np.where(ok[None, :], Zn, Z)

@@ -37,13 +37,13 @@ from .index_reduction import select_dummies, selection_has_choice, selection_qua
 from .initialization import solve_initial, start_vector
 from .evaluation import EvaluatorCache
 from .projection import project
+
+#: An indicator counts as crossed where it is beyond this distance from zero on the new side.
+CROSSING_EPS = 1e-12
 from .inputs import InputSet
 from .recording import OutputPlan, RecordedTable
 from .result import Result
 from .time_events import TimeRelations
-
-#: An indicator counts as crossed where it is beyond this distance from zero on the new side.
-CROSSING_EPS = 1e-12
 
 _LEVELS = (1, 2, 4, 8, 16, 32, 64, 128, 256, 512, 1024)
 #: Points of the first chunk of a run and of the first chunk after an event (the chunk doubles
@@ -1245,9 +1245,9 @@ class Simulation:
                 est = None              # the estimates do not shrink the bracket: a sub-grid
             width = b - a
             if est is not None:
-                # from the first sub-grid's bracket: 1 % of it; from a later bracket the estimate
-                # is good to about the tolerance (on the touchdown): the points sit at the
-                # tolerance around it
+                # from a sub-grid's bracket or the detection's: 1 % of it; from a bracket the pair
+                # of points made, the estimate is good to the tolerance (2e-7 of the bracket
+                # typically): the points sit at the tolerance around it
                 delta = 0.01 * (b - a) if level == 0 else 0.0
                 delta = max(0.5 * tol, delta)
                 inner = [x for x in (est - delta, est + delta) if a + 0.25 * tol < x < b - 0.25 * tol]

@@ -9,9 +9,8 @@ Mechanism (owned by vlvl; CasADi's experimental integrator events are not used):
   detection point, in both directions, against the current relation values.
   A cubic Hermite test on indicator values and rates also catches a pair of
   crossings inside one detection interval.
-* A crossing is localized by re-integrating its bracket on a sub-grid, then
-  on pairs of points around cubic Hermite root estimates, until the bracket
-  is below ``event_tol``; the state right after the crossing is
+* A crossing is localized by re-integrating its bracket on a sub-grid until
+  the bracket is below ``event_tol``; the state right after the crossing is
   kept, relations are updated and the event iteration (``when`` clauses,
   ``reinit``, discrete equations, ``pre``) runs until nothing changes.
   Chattering raises :class:`~vlvl.core.errors.ZenoError`.

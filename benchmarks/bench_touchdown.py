@@ -3,8 +3,7 @@ cost of the penalty contact stiffness.
 
 1. Scenarios ``callisto-legs`` and ``callisto-touchdown`` (each only if registered, i.e. when the legs
    library is present): compile time, first and steady simulate, real-time factor (simulated time /
-   steady wall time), steps, events, Jacobian evaluations, crossings localized (``loc``) with the
-   IDAS calls per localization and the steps they took. ``--t-end`` shortens the runs.
+   steady wall time), steps, events, Jacobian evaluations. ``--t-end`` shortens the runs.
 2. Penalty stiffness vs wall time: a 10 kg point mass dropped at 1 m/s on one ``GroundForce``
    (limited law, damping ratio 0.3, rigid tangential form) for 0.5 s, ``c`` from 1e4 to 1e8 N/m:
    contact duration, steps, events and wall time per simulated second.
@@ -63,8 +62,6 @@ def scenario_figures(name, t_end=None, repeat=1, codegen=False):
     return dict(name=name, codegen=bool(codegen), t_end=t_end, compile_s=t_compile, first_s=t_first, steady_s=min(steady),
                 rtf=t_end / min(steady), steps=st["steps"], events=st["events"],
                 jacobians=st["jacobian_evaluations"], integrator_calls=st["integrator_calls"],
-                localizations=st["localizations"], localization_calls=st["localization_calls"],
-                localization_steps=st["localization_steps"],
                 states=len(getattr(model, "state_names", []) or []))
 
 
@@ -108,7 +105,7 @@ def main(argv=None):
     out = {"scenarios": [], "sweep": []}
     if not args.skip_scenarios:
         print(f"{'scenario':20s} {'t_end':>6s} {'compile':>8s} {'first':>8s} {'steady':>8s} {'RTF':>8s} "
-              f"{'goal':>5s} {'steps':>7s} {'events':>6s} {'jac':>6s} {'loc':>5s} {'calls/loc':>9s} {'loc steps':>9s}")
+              f"{'goal':>5s} {'steps':>7s} {'events':>6s} {'jac':>6s}")
         runs = [(n, cg) for n in ("callisto-legs", "callisto-touchdown", "callisto-tipover")
                 for cg in ((False, "wait") if args.codegen else (False,))]
         for name, cg in runs:
@@ -119,9 +116,7 @@ def main(argv=None):
             out["scenarios"].append(r)
             label = name + (" (C)" if cg else "")
             print(f"{label:20s} {r['t_end']:6.2f} {r['compile_s']:8.2f} {r['first_s']:8.2f} {r['steady_s']:8.2f} "
-                  f"{r['rtf']:8.3f} {GOAL_RTF:5.0f} {r['steps']:7d} {r['events']:6d} {r['jacobians']:6d} "
-                  f"{r['localizations']:5d} {r['localization_calls'] / max(1, r['localizations']):9.1f} "
-                  f"{r['localization_steps']:9d}")
+                  f"{r['rtf']:8.3f} {GOAL_RTF:5.0f} {r['steps']:7d} {r['events']:6d} {r['jacobians']:6d}")
     if not args.skip_sweep:
         print("\npenalty stiffness vs wall time (10 kg at 1 m/s, zeta = 0.3, 0.5 s simulated)")
         print(f"{'c [N/m]':>10s} {'w_n [rad/s]':>11s} {'max pen [m]':>11s} {'steps':>7s} {'events':>6s} "

@@ -122,11 +122,7 @@ def main(save_dir=None):
                   f"| solver | {st['steps']} steps, {st['jacobian_evaluations']} Jacobians, {st['events']} events, "
                   f"{st['integrator_calls']} IDAS calls ({st['time_in_idas']:.1f} s inside them), "
                   f"{st['option_fallbacks']} retried on another option set, "
-                  f"tolerances rtol {sc.rtol:g} / atol {sc.atol:g} |",
-                  f"| event localization | {st['localizations']} crossings located in {st['localization_calls']} IDAS "
-                  f"calls ({st['localization_calls'] / max(1, st['localizations']):.1f} each) and "
-                  f"{st['localization_steps']} steps ({100 * st['localization_steps'] / max(1, st['steps']):.0f} % of "
-                  f"the run's) |", ""]
+                  f"tolerances rtol {sc.rtol:g} / atol {sc.atol:g} |", ""]
         lines += notes
         stem = name.replace("-", "_")
         pngs = write_plots(res, sc.plots[:3], os.path.join(DOCS, "img"), stem, shade=sc.shade)

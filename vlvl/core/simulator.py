@@ -1160,7 +1160,8 @@ class Simulation:
                     if k0 >= len(tk) - 1:
                         return None, d
                     continue
-            loc = self._localize(tk[k], Wk[:, k], tk[k + 1], d, r)
+            loc = self._localize(tk[k], Wk[:, k], tk[k + 1], d, r,
+                                 (G[:, k:k + 2], GD[:, k:k + 2], Wk[:, k + 1]))
             if loc is not None:
                 te, we, crossed = loc
                 return (k, te, we, crossed), d
@@ -1168,37 +1169,55 @@ class Simulation:
             if k0 >= len(tk) - 1:
                 return None, d
 
-    def _localize(self, a, wa, b, d, r):
+    def _localize(self, a, wa, b, d, r, ends=None):
         """Shrink [a, b] around the first crossing; return (t_e, w_e, {relation: new value}).
 
-        A 16-point sub-grid brackets the crossing; then a root estimate from the indicators'
-        values and rates at the bracket's ends (the first root of their cubic Hermite
-        interpolant) places two points around it, at 1 % of the sub-grid's bracket, then at the
-        event tolerance around the next estimate, so the bracket shrinks superlinearly. A
-        sub-grid again where the bracket does not halve or a pair of crossings is suspected.
+        A root estimate from the indicators' values and rates at the bracket's ends (the first
+        root of their cubic Hermite interpolant) places two points around the crossing, so the
+        bracket shrinks superlinearly; where the estimate is not trusted (no sure crossing, or a
+        suspected pair of crossings in the bracket) a 16-point sub-grid brackets it first. ``ends``:
+        the detection's ``(G, GD, w_b)`` at ``a`` and ``b`` (indicator values and rates, two
+        columns, and the state at ``b``), whose estimate replaces the first sub-grid.
+        Statistics: ``localizations``, ``localization_calls`` (IDAS calls) and
+        ``localization_steps``.
 
         Each call restarts IDAS at the bracket's start and ends at the later of the two points,
         not at the bracket's end: after the short interval between the points IDAS would ramp its
         step up again over the rest of the bracket (about half the steps of such a call). When
         both points lie before the crossing, the bracket is the rest, ``[est + delta, b]``, and the
-        next call runs to ``b``. Statistics: ``localizations``, ``localization_calls`` (IDAS
-        calls) and ``localization_steps``.
+        next call runs to ``b``.
         """
         self.stats["localizations"] += 1
         steps0 = self.stats["steps"]
         try:
-            return self._shrink(a, wa, b, d, r)
+            return self._shrink(a, wa, b, d, r, ends)
         finally:
             self.stats["localization_steps"] += self.stats["steps"] - steps0
 
-    def _shrink(self, a, wa, b, d, r):
+    def _shrink(self, a, wa, b, d, r, ends):
         """The bracket iteration of :meth:`_localize`."""
         found = None
         gb = None                   # indicator values and rates at the bracket's end b (``found``)
         missed = False              # the last call ended before the crossing
         pts = np.linspace(a, b, 17)[1:]
+        first = 0
         width = np.inf
-        for level in range(40):
+        if ends is not None:
+            G, GD, wb = ends
+            sure, suspect, S = self._flags(G, GD, np.array([a, b]), r)
+            ch = np.flatnonzero(sure[:, 0])
+            if ch.size and not suspect[:, 0].any():
+                found = (b, wb.copy(), {int(i): float(S[i, 1]) for i in ch})
+                gb = (G[:, 1].copy(), GD[:, 1].copy())
+                est = self._root_estimate(a, b, G[:, 0], GD[:, 0], gb[0], gb[1], ch)
+                tol = self.event_tol * max(1.0, abs(b))
+                delta = max(0.5 * tol, 0.01 * (b - a))
+                inner = [x for x in (est - delta, est + delta) if a + 0.25 * tol < x < b - 0.25 * tol]
+                if inner:
+                    pts = np.array(sorted(inner))
+                    first = 1
+                    width = b - a
+        for level in range(first, 40):
             self.stats["localization_calls"] += 1
             try:
                 W = self._call_robust(a, wa, d, pts)

@@ -24,20 +24,6 @@ def test_bouncing_mass_event_times_closed_form():
     assert np.max(res["h"][mask]) == pytest.approx(0.64, abs=2e-4)   # grid sampling of the apex
 
 
-def test_bouncing_mass_impacts_are_localized_in_two_calls_each():
-    """In flight the indicator h is a quadratic of time, so the cubic Hermite interpolant of its
-    values and rates at the detection points is exact: the first pair of points around its root
-    brackets the impact, the second pair (at the event tolerance around the new estimate) ends
-    the localization: two IDAS calls per impact (four before: a 16-point sub-grid, then secant pairs)."""
-    res = vl.compile(BouncingMass()).simulate(t_end=3.0, dt_out=0.01)
-    st = res.stats
-    assert st["localizations"] == 6
-    assert st["localization_calls"] <= 2 * st["localizations"], st["localization_calls"]
-    assert 0 < st["localization_steps"] < st["steps"]
-    impacts = [t for t, desc in res.events if "when fired" in desc]
-    assert np.max(np.abs(np.array(impacts) - bounce_times(len(impacts)))) < 1e-8
-
-
 def test_restitution_is_tunable_without_recompiling():
     model = vl.compile(BouncingMass())
     model.simulate(t_end=1.0, dt_out=0.01)

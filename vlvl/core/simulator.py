@@ -36,9 +36,6 @@ from .index_reduction import select_dummies, selection_has_choice, selection_qua
 from .initialization import solve_initial, start_vector
 from .evaluation import EvaluatorCache
 from .projection import project
-
-#: An indicator counts as crossed where it is beyond this distance from zero on the new side.
-CROSSING_EPS = 1e-12
 from .inputs import InputSet
 from .recording import OutputPlan, RecordedTable
 from .result import Result
@@ -420,7 +417,6 @@ class Simulation:
                       "events": 0, "state_events": 0, "time_events": 0, "event_iterations": 0,
                       "state_reselections": 0, "robust_calls": 0, "option_fallbacks": 0, "calc_ic_shortenings": 0,
                       "silent_relation_updates": 0, "input_breakpoints": 0, "short_restarts": 0, "time_in_idas": 0.0,
-                      "localizations": 0, "localization_calls": 0, "localization_steps": 0,
                       "codegen_started_at": None, "codegen_in_use_from": None}
         L = model.layout
         self.nv, self.nr, self.nc = len(L.dv), len(L.r), len(L.c)
@@ -444,7 +440,7 @@ class Simulation:
 
     def _rel_from_g(self, g, r_old, crossed=None):
         """Relation values from indicators, with hysteresis around zero."""
-        eps = CROSSING_EPS
+        eps = 1e-12
         r = np.where(self.strict, g > 0, g >= 0).astype(float)
         if r_old is not None:
             near = np.abs(g) <= eps
@@ -1085,7 +1081,7 @@ class Simulation:
 
         Relations on time alone are handled as time events and skipped here.
         """
-        eps = CROSSING_EPS
+        eps = 1e-12
         act = ~self.m.relation_time_only[:, None]
         S = self._signs(G).astype(float)
         sure = (S[:, 1:] != r[:, None]) & (np.abs(G[:, 1:]) > eps) & act
@@ -1178,8 +1174,6 @@ class Simulation:
         suspected pair of crossings in the bracket) a 16-point sub-grid brackets it first. ``ends``:
         the detection's ``(G, GD, w_b)`` at ``a`` and ``b`` (indicator values and rates, two
         columns, and the state at ``b``), whose estimate replaces the first sub-grid.
-        Statistics: ``localizations``, ``localization_calls`` (IDAS calls) and
-        ``localization_steps``.
 
         Each call restarts IDAS at the bracket's start and ends at the later of the two points,
         not at the bracket's end: after the short interval between the points IDAS would ramp its
@@ -1187,15 +1181,6 @@ class Simulation:
         both points lie before the crossing, the bracket is the rest, ``[est + delta, b]``, and the
         next call runs to ``b``.
         """
-        self.stats["localizations"] += 1
-        steps0 = self.stats["steps"]
-        try:
-            return self._shrink(a, wa, b, d, r, ends)
-        finally:
-            self.stats["localization_steps"] += self.stats["steps"] - steps0
-
-    def _shrink(self, a, wa, b, d, r, ends):
-        """The bracket iteration of :meth:`_localize`."""
         found = None
         gb = None                   # indicator values and rates at the bracket's end b (``found``)
         missed = False              # the last call ended before the crossing
@@ -1218,7 +1203,6 @@ class Simulation:
                     first = 1
                     width = b - a
         for level in range(first, 40):
-            self.stats["localization_calls"] += 1
             try:
                 W = self._call_robust(a, wa, d, pts)
             except RuntimeError as exc:
@@ -1282,16 +1266,11 @@ class Simulation:
     def _root_estimate(a, b, g0, gd0, g1, gd1, rels):
         """Earliest crossing in [a, b] of the relations ``rels``: the first root in (0, 1) of each
         one's cubic Hermite interpolant of values ``g`` and rates ``gd`` at the ends (the secant
-        root where the cubic has none there).
-
-        The root sought is where the indicator passes twice :data:`CROSSING_EPS` on the new side
-        (``g(b)``'s), not zero: only beyond it does a point count as crossed, and for a slowly
-        varying indicator that is many event tolerances after its zero."""
+        root where the cubic has none there)."""
         h = b - a
         best = b
         for i in rels:
-            thr = 2.0 * CROSSING_EPS * np.sign(g1[i])
-            p0, p1, m0, m1 = float(g0[i] - thr), float(g1[i] - thr), float(gd0[i]) * h, float(gd1[i]) * h
+            p0, p1, m0, m1 = float(g0[i]), float(g1[i]), float(gd0[i]) * h, float(gd1[i]) * h
             s_lin = p0 / (p0 - p1) if p0 != p1 else 0.5
             c = [2 * p0 + m0 - 2 * p1 + m1, -3 * p0 - 2 * m0 + 3 * p1 - m1, m0, p0]
             s = s_lin

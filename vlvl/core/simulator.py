@@ -1156,8 +1156,7 @@ class Simulation:
                     if k0 >= len(tk) - 1:
                         return None, d
                     continue
-            loc = self._localize(tk[k], Wk[:, k], tk[k + 1], d, r,
-                                 (G[:, k:k + 2], GD[:, k:k + 2], Wk[:, k + 1]))
+            loc = self._localize(tk[k], Wk[:, k], tk[k + 1], d, r)
             if loc is not None:
                 te, we, crossed = loc
                 return (k, te, we, crossed), d
@@ -1165,44 +1164,15 @@ class Simulation:
             if k0 >= len(tk) - 1:
                 return None, d
 
-    def _localize(self, a, wa, b, d, r, ends=None):
+    def _localize(self, a, wa, b, d, r):
         """Shrink [a, b] around the first crossing; return (t_e, w_e, {relation: new value}).
 
-        A root estimate from the indicators' values and rates at the bracket's ends (the first
-        root of their cubic Hermite interpolant) places two points around the crossing, so the
-        bracket shrinks superlinearly; where the estimate is not trusted (no sure crossing, or a
-        suspected pair of crossings in the bracket) a 16-point sub-grid brackets it first. ``ends``:
-        the detection's ``(G, GD, w_b)`` at ``a`` and ``b`` (indicator values and rates, two
-        columns, and the state at ``b``), whose estimate replaces the first sub-grid.
-
-        Each call restarts IDAS at the bracket's start and ends at the later of the two points,
-        not at the bracket's end: after the short interval between the points IDAS would ramp its
-        step up again over the rest of the bracket (about half the steps of such a call). When
-        both points lie before the crossing, the bracket is the rest, ``[est + delta, b]``, and the
-        next call runs to ``b``.
+        A 16-point sub-grid brackets the crossing; then a secant estimate from the indicator values
+        places two points around the root, so the bracket shrinks superlinearly.
         """
         found = None
-        gb = None                   # indicator values and rates at the bracket's end b (``found``)
-        missed = False              # the last call ended before the crossing
         pts = np.linspace(a, b, 17)[1:]
-        first = 0
-        width = np.inf
-        if ends is not None:
-            G, GD, wb = ends
-            sure, suspect, S = self._flags(G, GD, np.array([a, b]), r)
-            ch = np.flatnonzero(sure[:, 0])
-            if ch.size and not suspect[:, 0].any():
-                found = (b, wb.copy(), {int(i): float(S[i, 1]) for i in ch})
-                gb = (G[:, 1].copy(), GD[:, 1].copy())
-                est = self._root_estimate(a, b, G[:, 0], GD[:, 0], gb[0], gb[1], ch)
-                tol = self.event_tol * max(1.0, abs(b))
-                delta = max(0.5 * tol, 0.01 * (b - a))
-                inner = [x for x in (est - delta, est + delta) if a + 0.25 * tol < x < b - 0.25 * tol]
-                if inner:
-                    pts = np.array(sorted(inner))
-                    first = 1
-                    width = b - a
-        for level in range(first, 40):
+        for level in range(40):
             try:
                 W = self._call_robust(a, wa, d, pts)
             except RuntimeError as exc:
@@ -1220,67 +1190,29 @@ class Simulation:
             G, GD = self._indicators(Wk, d, tk)
             sure, suspect, S = self._flags(G, GD, tk, r)
             any_k = np.flatnonzero((sure | suspect).any(axis=0))
-            est = None
-            tol = self.event_tol * max(1.0, abs(b))
-            missed = False
             if not any_k.size:
-                if found is None or tk[-1] >= b - 0.25 * tol:
-                    return found
-                # the call ended before the bracket's end and crossed nothing: the crossing lies in
-                # the rest of the bracket
-                missed = True
-                a, wa = tk[-1], Wk[:, -1]
-                est = self._root_estimate(a, b, G[:, -1], GD[:, -1], gb[0], gb[1], list(found[2]))
-            else:
-                k = int(any_k[0])
-                a, b, wa = tk[k], tk[k + 1], Wk[:, k]
-                ch = np.flatnonzero(sure[:, k])
-                if ch.size:
-                    found = (b, Wk[:, k + 1].copy(), {int(i): float(S[i, k + 1]) for i in ch})
-                    gb = (G[:, k + 1].copy(), GD[:, k + 1].copy())
-                    if not suspect[:, k].any():
-                        est = self._root_estimate(a, b, G[:, k], GD[:, k], gb[0], gb[1], ch)
+                return found
+            k = int(any_k[0])
+            a, b, wa = tk[k], tk[k + 1], Wk[:, k]
+            est = None
+            ch = np.flatnonzero(sure[:, k])
+            if ch.size:
+                found = (b, Wk[:, k + 1].copy(), {int(i): float(S[i, k + 1]) for i in ch})
+                g0, g1 = G[ch[0], k], G[ch[0], k + 1]
+                if g0 != g1:
+                    est = a + (b - a) * g0 / (g0 - g1)
             tol = self.event_tol * max(1.0, abs(b))
             if b - a <= 2 * tol:
                 break
-            if b - a > 0.5 * width:
-                est = None              # the estimates do not shrink the bracket: a sub-grid
-            width = b - a
             if est is not None:
-                # from a sub-grid's bracket or the detection's: 1 % of it; from a bracket the pair
-                # of points made, the estimate is good to the tolerance (2e-7 of the bracket
-                # typically): the points sit at the tolerance around it
-                delta = 0.01 * (b - a) if level == 0 else 0.0
-                delta = max(0.5 * tol, delta)
+                delta = max(0.5 * tol, (0.01 if level == 0 else 1e-3) * (b - a))
                 inner = [x for x in (est - delta, est + delta) if a + 0.25 * tol < x < b - 0.25 * tol]
                 if not inner:
                     break
-                # after a miss the restarted trajectory crosses later than the estimate from the
-                # earlier one: the next call runs to the bracket's end (no creeping towards it)
-                pts = np.array(sorted(inner) + ([b] if missed else []))
+                pts = np.array(sorted(inner) + [b])
             else:
                 pts = np.linspace(a, b, 17)[1:]
         return found
-
-    @staticmethod
-    def _root_estimate(a, b, g0, gd0, g1, gd1, rels):
-        """Earliest crossing in [a, b] of the relations ``rels``: the first root in (0, 1) of each
-        one's cubic Hermite interpolant of values ``g`` and rates ``gd`` at the ends (the secant
-        root where the cubic has none there)."""
-        h = b - a
-        best = b
-        for i in rels:
-            p0, p1, m0, m1 = float(g0[i]), float(g1[i]), float(gd0[i]) * h, float(gd1[i]) * h
-            s_lin = p0 / (p0 - p1) if p0 != p1 else 0.5
-            c = [2 * p0 + m0 - 2 * p1 + m1, -3 * p0 - 2 * m0 + 3 * p1 - m1, m0, p0]
-            s = s_lin
-            if np.all(np.isfinite(c)):
-                rt = np.roots(c) if c[0] or c[1] or c[2] else []
-                real = [x.real for x in rt if abs(x.imag) <= 1e-12 * max(1.0, abs(x.real)) and 0.0 < x.real < 1.0]
-                if real:
-                    s = min(real)
-            best = min(best, a + h * s)
-        return best
 
     def _event(self, t, w, d, u, crossed, desc):
         """Event iteration at time t; returns the right-limit (w, d)."""
